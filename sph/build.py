@@ -67,5 +67,6 @@ def build_solver(case: Case, signal: xr.Dataset | None = None) -> tuple[Solver, 
         damping = DampingZone(case.damping.x_start, case.damping.x_end, case.damping.strength)
     control = TimeStepControl(case.time.cfl, case.time.force_factor, case.time.viscous_factor)
     piston = PistonMotion(signal) if case.piston is not None else None
-    solver = Solver(particles, prm, piston=piston, damping=damping, control=control)
+    solver = Solver(particles, prm, piston=piston, damping=damping, control=control,
+                    neighbour_skin=case.particles.neighbour_skin * prm.h)
     return solver, bodies

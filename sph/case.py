@@ -8,7 +8,8 @@ A case file has these tables (every key optional unless marked; unknown keys are
 ``[tank]``      ``length`` (m, required: inner length from the upstream face x = 0),
                 ``height`` (m, required: inner wall height), ``layers`` (dummy layers, >= 3)
 ``[particles]`` ``dx`` (m, required), ``h_factor`` (h / dx, 1.3), ``kernel``
-                (``"wendland_c2"`` | ``"cubic_spline"``)
+                (``"wendland_c2"`` | ``"cubic_spline"``), ``neighbour_skin`` (skin of the
+                Verlet neighbour list / h, 0.3; 0 = a fresh search every step, sph.neighbours)
 ``[water]``     ``depth`` (m, still water over the whole flume), ``column_width``,
                 ``column_height`` (m, a dam-break column against the upstream wall)
 ``[physics]``   ``rho0`` (1000 kg/m^3), ``g`` (9.81 m/s^2), ``c0`` (m/s; default
@@ -73,10 +74,14 @@ class ParticleSpacing:
     dx: float
     h_factor: float = 1.3
     kernel: str = "wendland_c2"
+    neighbour_skin: float = 0.3
 
     def __post_init__(self):
         positive("[particles].dx", self.dx, "m")
         positive("[particles].h_factor", self.h_factor, "-")
+        if not 0.0 <= self.neighbour_skin <= 2.0:
+            raise ConfigError(f"[particles].neighbour_skin: expected a skin of 0 to 2 smoothing lengths, "
+                              f"got {self.neighbour_skin}")
         try:
             kernel_id(self.kernel)
         except ValueError as exc:

@@ -10,8 +10,9 @@ coefficients of ``[time]`` in the case file:
 with ``nu = alpha h c0 / 8``, the kinematic viscosity equivalent to Monaghan's artificial
 viscosity in 2-D (Monaghan 2005, eq. 4.8). ``|a|max`` is taken over fluid particles.
 
-Kick-drift-kick (velocity Verlet with the density as a coordinate), one neighbour search and
-one momentum evaluation per step:
+Kick-drift-kick (velocity Verlet with the density as a coordinate), one neighbour list and
+one momentum evaluation per step (the list is filtered from a Verlet list with a skin, which
+a cell search rebuilds only when a particle has moved half the skin, ``sph.neighbours``):
 
     u^{n+1/2} = u^n + dt/2 a^n
     x^{n+1}   = x^n + dt u^{n+1/2} (+ the shifting displacement from x^n, if on: sph.scheme),
@@ -38,7 +39,7 @@ from numba import prange
 
 from sph.boundaries import PistonMotion, damp, wall_condition
 from sph.kernels import SUPPORT_RADIUS
-from sph.neighbours import neighbour_list, spatial_order
+from sph.neighbours import VerletList, spatial_order
 from sph.particles import FLUID, Particles
 from sph.scheme import (
     SHIFTING_FICKIAN,
@@ -54,6 +55,7 @@ from sph.scheme import (
 from wavebase.errors import NumericalBlowUp
 
 REORDER_INTERVAL = 50  # steps between spatial sorts of the particle arrays
+NEIGHBOUR_SKIN = 0.3  # default skin of the Verlet neighbour list, in units of h ([particles] neighbour_skin)
 
 
 @dataclass(frozen=True)
@@ -128,6 +130,9 @@ class Solver:
         Initial time (s).
     step : int
         Initial step number.
+    neighbour_skin : float
+        Skin of the Verlet neighbour list (m; ``sph.neighbours.VerletList``); None takes
+        ``NEIGHBOUR_SKIN`` h, 0 searches afresh every step.
 
     ``timings`` accumulates wall seconds spent in ``"neighbours"``, ``"forces"`` (wall
     condition, correction matrix and rates) and ``"integration"`` (everything else in a step).
@@ -135,7 +140,8 @@ class Solver:
 
     def __init__(self, particles: Particles, scheme: SchemeParameters,
                  piston: PistonMotion | None = None, damping: DampingZone | None = None,
-                 control: TimeStepControl = TimeStepControl(), time: float = 0.0, step: int = 0):
+                 control: TimeStepControl = TimeStepControl(), time: float = 0.0, step: int = 0,
+                 neighbour_skin: float | None = None):
         self.particles = particles
         self.scheme = scheme
         self.piston = piston
@@ -150,6 +156,8 @@ class Solver:
         self.shift = np.zeros((2, n))
         self.div_r = np.zeros(n)
         self.neighbours = None
+        skin = NEIGHBOUR_SKIN * scheme.h if neighbour_skin is None else float(neighbour_skin)
+        self.verlet = VerletList(SUPPORT_RADIUS * scheme.h, skin)
         self.timings = {"neighbours": 0.0, "forces": 0.0, "integration": 0.0}
         self.nu = scheme.alpha * scheme.h * scheme.c0 / 8.0
 
@@ -164,8 +172,8 @@ class Solver:
         t1 = _time.perf_counter()
         if self.step % REORDER_INTERVAL == 0:
             self.reorder()
-        start, index = neighbour_list(P.x, P.z, SUPPORT_RADIUS * prm.h)
-        factor = pair_factors(start, index, P.x, P.z, prm)
+        start, index, distance = self.verlet.neighbours(P.x, P.z)
+        factor = pair_factors(distance, prm)
         self.neighbours = (start, index, factor)
         t2 = _time.perf_counter()
         wall_condition(start, index, P.x, P.z, P.u, P.w, P.rho, P.p, P.mass, P.kind, P.wall_ax, P.wall_az,
@@ -179,14 +187,18 @@ class Solver:
         self.timings["neighbours"] += t2 - t1
         self.timings["forces"] += t3 - t2
 
-    def initialise(self, accelerations=None) -> None:
+    def initialise(self, accelerations=None, neighbour_reference=None) -> None:
         """Evaluate the state at the current time (call once before stepping).
 
         ``accelerations = (ax, az)`` restores the stored rates of a checkpoint instead of the
-        freshly evaluated ones (those were evaluated with the half-step velocities).
+        freshly evaluated ones (those were evaluated with the half-step velocities);
+        ``neighbour_reference = (x_ref, z_ref)``, the positions of the checkpointed run's last
+        neighbour build (``verlet.reference``), rebuilds its neighbour list as it was.
         """
         if self.piston is not None:
             self.piston.apply(self.particles, self.time)
+        if neighbour_reference is not None:
+            self.verlet.restore(*neighbour_reference)
         self.evaluate()
         if accelerations is not None:
             self.particles.ax[:] = accelerations[0]
@@ -196,9 +208,11 @@ class Solver:
         """Permute every particle array into cell order (memory locality for the pair loops).
 
         Done every ``REORDER_INTERVAL`` steps, at step numbers only, so a restarted run
-        reorders at the same steps and stays bit-for-bit identical.
+        reorders at the same steps and stays bit-for-bit identical. The neighbour list is
+        rebuilt after it.
         """
         P = self.particles
+        self.verlet.invalidate()
         order = spatial_order(P.x, P.z, SUPPORT_RADIUS * self.scheme.h)
         for name, values in P.arrays().items():
             setattr(P, name, np.ascontiguousarray(values[order]))

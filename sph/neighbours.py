@@ -14,6 +14,16 @@ so the pair search is written once. Each particle only writes its own rows, so t
 
 Particles outside the bounding box passed in are clamped into the edge cells; clamping is
 monotone and moves no two particles further apart by cell index, so no pair is lost.
+
+Verlet list with a skin (Verlet 1967; Allen & Tildesley 1987, sec. 5.3.1). The cell search
+above is the costly part of finding neighbours; :class:`VerletList` runs it with the radius
+``support + skin`` and keeps that wider list while no particle has moved more than
+``skin / 2`` since it was built: then every pair now closer than ``support`` was closer than
+``support + skin`` at the build, so it is in the list. Each step the wide list is only
+filtered (one pass over its rows, distances against ``support``) into the same CSR form as
+:func:`neighbour_list` gives, so the interaction loops do not change. The filtered rows keep
+the order of the build, which differs from a fresh search's only in the order of summation
+(round-off).
 """
 
 from __future__ import annotations
@@ -129,6 +139,109 @@ def neighbour_list(x, z, support):
     index = np.empty(start[n], dtype=np.int32)
     _compact(rows, start, index)
     return start, index
+
+
+@numba.njit(cache=True, parallel=True)
+def _filter_counts(vstart, vindex, x, z, support, scratch, scratch_r, counts):
+    """Pairs of the wide list closer than ``support``, written with their distance into
+    ``scratch, scratch_r`` at the start of each row; ``counts`` gets how many per row."""
+    s2 = support * support
+    for i in prange(x.size):
+        k = vstart[i]
+        xi = x[i]
+        zi = z[i]
+        for q in range(vstart[i], vstart[i + 1]):
+            j = vindex[q]
+            dx = xi - x[j]
+            dz = zi - z[j]
+            r2 = dx * dx + dz * dz
+            if r2 < s2:
+                scratch[k] = j
+                scratch_r[k] = np.sqrt(r2)
+                k += 1
+        counts[i] = k - vstart[i]
+
+
+@numba.njit(cache=True, parallel=True)
+def _gather_rows(vstart, scratch, scratch_r, start, index, distance):
+    for i in prange(start.size - 1):
+        s = start[i]
+        v = vstart[i]
+        for k in range(start[i + 1] - s):
+            index[s + k] = scratch[v + k]
+            distance[s + k] = scratch_r[v + k]
+
+
+@numba.njit(cache=True)
+def filter_list(vstart, vindex, x, z, support):
+    """CSR list ``(start, index, distance)`` of the pairs of the list ``(vstart, vindex)``
+    closer than ``support`` (m), in the order of that list; ``distance`` (m) is |x_i - x_j|
+    of each pair kept."""
+    n = x.size
+    scratch = np.empty(vindex.size, dtype=np.int32)
+    scratch_r = np.empty(vindex.size)
+    counts = np.empty(n, dtype=np.int64)
+    _filter_counts(vstart, vindex, x, z, support, scratch, scratch_r, counts)
+    start = np.zeros(n + 1, dtype=np.int64)
+    for i in range(n):
+        start[i + 1] = start[i] + counts[i]
+    index = np.empty(start[n], dtype=np.int32)
+    distance = np.empty(start[n])
+    _gather_rows(vstart, scratch, scratch_r, start, index, distance)
+    return start, index, distance
+
+
+@numba.njit(cache=True, parallel=True)
+def largest_displacement(x, z, x_ref, z_ref):
+    """max_i |x_i - x_ref,i| (m)."""
+    d2 = 0.0
+    for i in prange(x.size):
+        dx = x[i] - x_ref[i]
+        dz = z[i] - z_ref[i]
+        d2 = max(d2, dx * dx + dz * dz)
+    return np.sqrt(d2)
+
+
+class VerletList:
+    """Neighbours within ``support`` (m) from a list of radius ``support + skin`` (m) that is
+    rebuilt only when some particle has moved ``skin / 2`` since the last build (module
+    docstring). ``skin = 0`` searches afresh every call.
+
+    ``builds`` counts the cell searches done. ``reference`` holds the positions of the last
+    build: a checkpoint that stores them lets a restarted run rebuild the very same wide list
+    (:meth:`restore`) and continue bit-for-bit.
+    """
+
+    def __init__(self, support: float, skin: float):
+        if not support > 0.0:
+            raise ValueError(f"support: expected a positive radius in metres, got {support}")
+        if not skin >= 0.0:
+            raise ValueError(f"neighbour skin: expected a non-negative distance in metres, got {skin}")
+        self.support = float(support)
+        self.skin = float(skin)
+        self.reference = None
+        self._wide = None
+        self.builds = 0
+
+    def invalidate(self) -> None:
+        """Forget the wide list (the particle arrays were permuted)."""
+        self.reference = None
+        self._wide = None
+
+    def restore(self, x_ref, z_ref) -> None:
+        """Rebuild the wide list from the positions ``x_ref, z_ref`` (m) of an earlier build."""
+        self.reference = (np.ascontiguousarray(x_ref, dtype=np.float64),
+                          np.ascontiguousarray(z_ref, dtype=np.float64))
+        self._wide = neighbour_list(self.reference[0], self.reference[1], self.support + self.skin)
+        self.builds += 1
+
+    def neighbours(self, x, z) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """CSR list ``(start, index, distance)`` of the pairs closer than ``support`` at
+        ``(x, z)`` (:func:`filter_list`)."""
+        if (self._wide is None or self.reference[0].size != x.size
+                or 2.0 * largest_displacement(x, z, self.reference[0], self.reference[1]) >= self.skin):
+            self.restore(x.copy(), z.copy())
+        return filter_list(self._wide[0], self._wide[1], x, z, self.support)
 
 
 def find_neighbours(x, z, support: float) -> tuple[np.ndarray, np.ndarray]:

@@ -157,16 +157,12 @@ def equation_of_state(rho, kind, prm, p):
 
 
 @numba.njit(cache=True, parallel=True, fastmath=PAIR_FASTMATH)
-def pair_factors(start, index, x, z, prm):
-    """Kernel gradient factor F(r_ij) (1/m^4, ``sph.kernels``) for every pair of the list,
-    computed once per neighbour search and read by all the gradient passes."""
-    factor = np.empty(index.size)
-    for i in prange(x.size):
-        for k in range(start[i], start[i + 1]):
-            j = index[k]
-            dx = x[i] - x[j]
-            dz = z[i] - z[j]
-            factor[k] = kernel_gradient_factor(np.sqrt(dx * dx + dz * dz), prm.h, prm.kernel)
+def pair_factors(distance, prm):
+    """Kernel gradient factor F(r_ij) (1/m^4, ``sph.kernels``) of every pair of the list from
+    its ``distance`` (m), computed once per step and read by all the gradient passes."""
+    factor = np.empty(distance.size)
+    for k in prange(distance.size):
+        factor[k] = kernel_gradient_factor(distance[k], prm.h, prm.kernel)
     return factor
 
 

@@ -67,7 +67,9 @@ class Simulation:
         self.times = list(extra["probe_times"])
         self.values = list(extra["probe_values"].reshape(len(self.times), -1))
         self.sample_index, self.snapshot_index, self.checkpoint_index = (int(v) for v in extra["indices"])
-        self.solver.initialise(accelerations=(particles.ax.copy(), particles.az.copy()))
+        reference = extra.get("neighbour_reference")
+        self.solver.initialise(accelerations=(particles.ax.copy(), particles.az.copy()),
+                               neighbour_reference=None if reference is None else (reference[0], reference[1]))
         self.started = True
 
     def checkpoint(self) -> None:
@@ -78,6 +80,8 @@ class Simulation:
             "probe_values": np.array(self.values, dtype=np.float64).reshape(len(self.times), -1),
             "indices": np.array([self.sample_index, self.snapshot_index, self.checkpoint_index]),
         }
+        if self.solver.verlet.reference is not None:  # the positions the neighbour list was built from
+            extra["neighbour_reference"] = np.stack(self.solver.verlet.reference)
         io.write_checkpoint(self.out_dir, self.solver.particles, self.solver.time, self.solver.step, extra)
 
     def dataset(self):

@@ -71,3 +71,45 @@ def test_overflowing_rows_are_searched_again_wider():
     start, index = find_neighbours(x, z, 0.05)
     assert np.diff(start).max() > ROW_CAPACITY
     assert list_pairs(start, index) == naive_pairs(x, z, 0.05)
+
+
+def test_verlet_list_is_exact_while_particles_move_less_than_half_the_skin():
+    """The filtered Verlet list holds exactly the pairs closer than the support at the new
+    positions, with no rebuild, as long as no particle has moved skin / 2."""
+    from sph.neighbours import VerletList
+
+    rng = np.random.default_rng(3)
+    x, z = rng.uniform(0, 1, 600), rng.uniform(0, 0.5, 600)
+    support, skin = 0.06, 0.02
+    verlet = VerletList(support, skin)
+    verlet.neighbours(x, z)
+    assert verlet.builds == 1
+    for _ in range(5):
+        step = rng.normal(size=(2, x.size))
+        step *= 0.0099 / np.hypot(*step).max()  # largest displacement just under skin / 2
+        xn, zn = x + step[0], z + step[1]
+        start, index, distance = verlet.neighbours(xn, zn)
+        assert verlet.builds == 1
+        assert list_pairs(start, index) == naive_pairs(xn, zn, support)
+        i = np.repeat(np.arange(x.size), np.diff(start))
+        np.testing.assert_allclose(distance, np.hypot(xn[i] - xn[index], zn[i] - zn[index]), rtol=1e-12)
+    x[7] += 0.0101  # one particle past skin / 2: the wide list is rebuilt
+    start, index, _ = verlet.neighbours(x, z)
+    assert verlet.builds == 2
+    assert list_pairs(start, index) == naive_pairs(x, z, support)
+
+
+def test_verlet_list_without_skin_searches_every_call_and_refuses_bad_sizes():
+    from sph.neighbours import VerletList
+
+    rng = np.random.default_rng(4)
+    x, z = rng.uniform(0, 1, 200), rng.uniform(0, 1, 200)
+    verlet = VerletList(0.1, 0.0)
+    for _ in range(3):
+        start, index, _ = verlet.neighbours(x, z)
+    assert verlet.builds == 3
+    assert list_pairs(start, index) == naive_pairs(x, z, 0.1)
+    with pytest.raises(ValueError, match="skin"):
+        VerletList(0.1, -0.01)
+    with pytest.raises(ValueError, match="support"):
+        VerletList(0.0, 0.01)

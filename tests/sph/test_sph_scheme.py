@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from sph.neighbours import neighbour_list
+from sph.neighbours import VerletList
 from sph.particles import FLUID, block
 from sph.scheme import (
     CORRECTION_NONE,
@@ -26,8 +26,8 @@ def lattice_with_free_surface(correction, lam=0.5):
     P = block(xs, zs, FLUID, DX, 1000.0)
     prm = SchemeParameters(h=1.3 * DX, c0=20.0, rho0=1000.0, gamma=7.0, eos=0, alpha=0.02, delta=0.1,
                            gx=0.0, gz=-9.81, correction=correction, correction_lambda=lam, kernel=0)
-    start, index = neighbour_list(P.x, P.z, 2.0 * prm.h)
-    factor = pair_factors(start, index, P.x, P.z, prm)
+    start, index, distance = VerletList(2.0 * prm.h, 0.0).neighbours(P.x, P.z)
+    factor = pair_factors(distance, prm)
     gcorr = np.empty((3, P.n))
     lren = np.empty((3, P.n))
     grad_rho = np.empty((2, P.n))

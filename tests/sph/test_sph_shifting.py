@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from sph.case import Case
-from sph.neighbours import neighbour_list
+from sph.neighbours import VerletList
 from sph.particles import FLUID, WALL, Particles, block
 from sph.scheme import SHIFTING_IDS, SchemeParameters, pair_factors, position_divergence, shifting_displacement
 from sph.simulation import Simulation
@@ -22,8 +22,8 @@ def _prm():
 
 def _shift(P, dt=1e-3):
     prm = _prm()
-    start, index = neighbour_list(P.x, P.z, 2.0 * prm.h)
-    factor = pair_factors(start, index, P.x, P.z, prm)
+    start, index, distance = VerletList(2.0 * prm.h, 0.0).neighbours(P.x, P.z)
+    factor = pair_factors(distance, prm)
     sx, sz, div_r = np.zeros(P.n), np.zeros(P.n), np.zeros(P.n)
     position_divergence(start, index, factor, P.x, P.z, P.rho, P.mass, P.kind, div_r)
     shifting_displacement(start, index, factor, P.x, P.z, P.u, P.w, P.rho, P.mass, P.kind, div_r, prm, dt, sx, sz)
