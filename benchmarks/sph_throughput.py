@@ -1,12 +1,22 @@
-"""SPH throughput: 2-D dam break at about 20k and 80k particles (issue 5, docs/validation.md).
+"""SPH throughput: 2-D dam break at about 20k and 80k particles and the sample chain's deck
+flume (issues 5 and 12, docs/validation.md).
 
-Prints particle-steps per second (one neighbour search and one momentum evaluation per step)
-and the split of wall time between neighbour search, forces (wall condition, correction
-matrix, momentum, continuity) and integration (kicks, drift, EOS, checks). The geometry is
-the Zhou et al. (1999) dam break (column 1.2 m x 0.6 m, tank 3.22 m x 1.8 m), with dx chosen
-for the particle count. The machines are shared: the load from *other* processes during each
-timed run is measured from /proc/stat minus this process's own CPU time (/proc/self/stat), and
-runs where it exceeds 0.1 core are flagged DISCARD.
+Prints particle-steps per second (one neighbour list and one momentum evaluation per step),
+simulated seconds per wall second, neighbour builds per step (the cell searches of the Verlet
+list, ``sph.neighbours``) and the split of wall time between neighbour search (cell search,
+filter of the wide list, pair factors), forces (wall condition, correction matrix, momentum,
+continuity) and integration (kicks, drift, EOS, checks). The dam break is the Zhou et al.
+(1999) geometry (column 1.2 m x 0.6 m, tank 3.22 m x 1.8 m), with dx chosen for the particle
+count; the deck flume is ``RUN/05_sph/case.toml`` of a finished ``wavechain run`` (its
+signal included), given with ``--deck RUN``.
+
+Each size is first run to ``--t-start`` (dam break: 0.2 s, the surge running along the bed;
+deck flume: the focus time of ``RUN/04_signal/design.toml``, the impact), so the timed steps
+are of a moving flow and not of a column at rest (where a Verlet list is never rebuilt and the
+figure would flatter it). Every repeat then times the same ``--steps`` steps from a copy of
+that state. The machines are shared: the load from *other* processes during each timed run is
+measured from /proc/stat minus this process's own CPU time (/proc/self/stat), and runs where
+it exceeds 0.1 core are flagged DISCARD.
 
 Reference on this machine class (2 cores, 2 threads, 2-D dam break of 21-25k particles, one
 force evaluation per step): DualSPHysics 5.4 CPU 2.15e6 particle-steps/s, PySPH 1.0b2 1.91e6.
@@ -19,20 +29,25 @@ the simulated seconds per wall second each code would reach at its particle-step
 is an estimate from DualSPHysics' documented defaults, not a run of DualSPHysics, and equal
 dp is not shown to be equal accuracy (its larger h has ~1.7x our neighbours per particle).
 
-usage: python benchmarks/sph_throughput.py [--threads 2] [--steps 300] [--sizes 20000 80000]
+usage: python benchmarks/sph_throughput.py [--threads 2] [--steps 200] [--repeats 7]
+           [--sizes 20000 80000] [--deck RUN]
 """
 
 from __future__ import annotations
 
 import argparse
+import copy
 import os
 import time
+from pathlib import Path
 
 import numba
 import numpy as np
+import xarray as xr
 
 from sph.case import load_case
 from sph.simulation import Simulation
+from wavebase.config import load_toml
 
 CASE = os.path.join(os.path.dirname(__file__), "..", "data", "cases", "dam_break_zhou.toml")
 HZ = os.sysconf("SC_CLK_TCK")
@@ -58,15 +73,33 @@ def dx_for(n_particles: int) -> float:
     return (b + np.sqrt(b * b + 4 * a * n_particles)) / (2 * n_particles)
 
 
-def measure(n_target: int, steps: int, warmup: int = 20) -> dict:
+def prepared_dam_break(n_target: int, t_start: float) -> Simulation:
     case, _ = load_case(CASE, dx=dx_for(n_target), t_end=10.0)
-    sim = Simulation(case)
-    solver = sim.solver
-    solver.initialise()
-    for _ in range(warmup):
-        solver.advance(solver.time_step())
+    return advanced(Simulation(case), t_start)
+
+
+def prepared_deck_flume(run_dir: Path, t_start: float | None) -> Simulation:
+    case, _ = load_case(run_dir / "05_sph" / "case.toml")
+    with xr.open_dataset(case.piston.signal) as ds:
+        signal = ds.load()
+    if t_start is None:
+        design = load_toml(run_dir / "04_signal" / "design.toml")
+        t_start = float(design["signal"]["t_focus"])
+    return advanced(Simulation(case, signal), t_start)
+
+
+def advanced(sim: Simulation, t_start: float) -> Simulation:
+    sim.solver.initialise()
+    sim.solver.run_until(t_start)
+    return sim
+
+
+def measure(prepared: Simulation, steps: int) -> dict:
+    """Time ``steps`` steps of a copy of the prepared run."""
+    solver = copy.deepcopy(prepared.solver)
     for k in solver.timings:
         solver.timings[k] = 0.0
+    builds0 = solver.verlet.builds
     busy0, own0, t0 = busy_jiffies(), own_jiffies(), time.perf_counter()
     t_sim0 = solver.time
     for _ in range(steps):
@@ -75,42 +108,58 @@ def measure(n_target: int, steps: int, warmup: int = 20) -> dict:
     other = max(busy_jiffies() - busy0 - (own_jiffies() - own0), 0) / HZ / wall
     n = solver.particles.n
     split = {k: v / wall for k, v in solver.timings.items()}
+    case = prepared.case
     g = case.physics.g
     h_water = case.water.column_height or case.water.depth
     dt_dsph = 0.2 * 1.2 * np.sqrt(2.0) * case.particles.dx / (20.0 * np.sqrt(g * h_water))
-    return {"n": n, "dx": case.particles.dx, "steps": steps, "wall": wall,
+    return {"n": n, "dx": case.particles.dx, "steps": steps, "wall": wall, "t0": t_sim0,
             "rate": n * steps / wall, "other_load": other, "split": split,
-            "t_sim": solver.time, "dt_mean": (solver.time - t_sim0) / steps, "dt_dsph": dt_dsph}
+            "sim_per_wall": (solver.time - t_sim0) / wall, "builds": (solver.verlet.builds - builds0) / steps,
+            "dt_mean": (solver.time - t_sim0) / steps, "dt_dsph": dt_dsph}
+
+
+def report(label: str, runs: list[dict], dam_break: bool) -> None:
+    for r in runs:
+        flag = "DISCARD" if r["other_load"] > 0.1 else "ok"
+        s = r["split"]
+        print(f"{label} N={r['n']:7d} dx={r['dx']:.5f} m t={r['t0']:.3f} s  {r['rate']:.3e} particle-steps/s  "
+              f"{r['sim_per_wall']:.3e} sim s/wall s  builds/step {r['builds']:.3f}  "
+              f"neighbours {s['neighbours']:.0%} forces {s['forces']:.0%} integration {s['integration']:.0%}"
+              f"  other load {r['other_load']:.2f} cores  [{flag}]")
+    good = [r for r in runs if r["other_load"] <= 0.1]
+    basis = good or runs
+    med = float(np.median([r["rate"] for r in basis]))
+    med_sim = float(np.median([r["sim_per_wall"] for r in basis]))
+    print(f"{label} N={runs[0]['n']}: median {med:.3e} particle-steps/s, {med_sim:.3e} simulated s per wall s "
+          f"({len(good)}/{len(runs)} clean{'' if good else '; all flagged DISCARD, median of all'})")
+    if dam_break:
+        r0 = runs[0]
+        dsph = DSPH_RATE / r0["n"] * r0["dt_dsph"]
+        print(f"{label} N={r0['n']}: mean dt {r0['dt_mean']:.3e} s (DualSPHysics defaults at this dp: "
+              f"{r0['dt_dsph']:.3e} s); simulated s per wall s {med_sim:.3e} vs DualSPHysics at "
+              f"{DSPH_RATE:.2e} particle-steps/s {dsph:.3e} (estimate): ratio {med_sim / dsph:.2f}")
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--threads", type=int, default=2, help="numba threads (count)")
-    parser.add_argument("--steps", type=int, default=300, help="timed steps per size (count)")
-    parser.add_argument("--sizes", type=int, nargs="+", default=[20000, 80000], help="target particle counts")
-    parser.add_argument("--repeats", type=int, default=3, help="timed runs per size (count); the median is reported")
+    parser.add_argument("--steps", type=int, default=200, help="timed steps per repeat (count)")
+    parser.add_argument("--sizes", type=int, nargs="*", default=[20000, 80000],
+                        help="target particle counts of the dam break (none: skip it)")
+    parser.add_argument("--repeats", type=int, default=7, help="timed runs per case (count); the median is reported")
+    parser.add_argument("--t-start", type=float, default=0.2, help="dam break: simulated time of the timed stretch (s)")
+    parser.add_argument("--deck", type=Path, help="finished `wavechain run` folder: time its deck flume too")
+    parser.add_argument("--deck-t-start", type=float,
+                        help="deck flume: simulated time of the timed stretch (s; default the focus time)")
     args = parser.parse_args()
     numba.set_num_threads(args.threads)
-    print(f"threads {numba.get_num_threads()}, threading layer after first run below")
+    print(f"threads {numba.get_num_threads()}")
     for n in args.sizes:
-        runs = [measure(n, args.steps) for _ in range(args.repeats)]
-        for r in runs:
-            flag = "DISCARD" if r["other_load"] > 0.1 else "ok"
-            s = r["split"]
-            print(f"N={r['n']:7d} dx={r['dx']:.5f} m  {r['rate']:.3e} particle-steps/s  "
-                  f"neighbours {s['neighbours']:.0%} forces {s['forces']:.0%} integration {s['integration']:.0%}"
-                  f"  other load {r['other_load']:.2f} cores  [{flag}]")
-        good = [r["rate"] for r in runs if r["other_load"] <= 0.1]
-        med = np.median(good) if good else np.nan
-        print(f"N={runs[0]['n']}: median of clean runs {med:.3e} particle-steps/s "
-              f"({len(good)}/{len(runs)} clean); median of all {np.median([r['rate'] for r in runs]):.3e}")
-        r0 = runs[0]
-        basis = med if good else float(np.median([r["rate"] for r in runs]))
-        ours = basis / r0["n"] * r0["dt_mean"]
-        dsph = DSPH_RATE / r0["n"] * r0["dt_dsph"]
-        print(f"N={r0['n']}: mean dt {r0['dt_mean']:.3e} s (DualSPHysics defaults at this dp: {r0['dt_dsph']:.3e} s); "
-              f"simulated s per wall s {ours:.3e} vs DualSPHysics at {DSPH_RATE:.2e} particle-steps/s "
-              f"{dsph:.3e} (estimate): ratio {ours / dsph:.2f}" + ("" if good else " (from runs flagged DISCARD)"))
+        prepared = prepared_dam_break(n, args.t_start)
+        report("dam break", [measure(prepared, args.steps) for _ in range(args.repeats)], dam_break=True)
+    if args.deck is not None:
+        prepared = prepared_deck_flume(args.deck, args.deck_t_start)
+        report("deck flume", [measure(prepared, args.steps) for _ in range(args.repeats)], dam_break=False)
     print("threading layer:", numba.threading_layer())
 
 

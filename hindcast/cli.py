@@ -53,14 +53,23 @@ def overrides_from_args(args) -> dict:
 
 
 def run_hindcast(args) -> int:
-    from hindcast.case import dump_case, load_case, parse_duration
-    from hindcast.pipeline import OUTPUT_NAMES, run_case
+    from hindcast.case import dump_case, load_case
+    from hindcast.pipeline import OUTPUT_NAMES
     from wavebase.files import refuse_to_replace_input
+    from wavebase.runs import folder_lock
 
     _logging()
     case = load_case(args.case, overrides_from_args(args))
     run_dir = Path(args.out) if args.out else Path("runs") / case.name
     refuse_to_replace_input(args.case, run_dir / OUTPUT_NAMES["case"], dump_case(case))
+    with folder_lock(run_dir):
+        return _run_locked(args, case, run_dir)
+
+
+def _run_locked(args, case, run_dir: Path) -> int:
+    from hindcast.case import parse_duration
+    from hindcast.pipeline import run_case
+
     if args.windows is not None:
         from hindcast.windows import run_windows
 

@@ -30,8 +30,6 @@ run's ``case.toml`` is refused.
 from __future__ import annotations
 
 import logging
-import signal
-import threading
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -49,6 +47,7 @@ from hindcast.spectral import SpectralGrid, cartesian_to_nautical
 from wavebase.errors import ConfigError, LimitExceeded
 from wavebase.files import atomic_path, write_netcdf, write_text
 from wavebase.progress import progress
+from wavebase.runs import StopRequest
 
 log = logging.getLogger(__name__)
 
@@ -232,27 +231,6 @@ def _write_outputs(setup: Setup, rec: _Records, run_dir: Path) -> dict:
 
 
 # ------------------------------------------------------------------------------- run
-class _Interrupt:
-    """Ctrl-C during a run asks it to stop after the step in progress (hot start kept)."""
-
-    def __init__(self):
-        self.requested = False
-        self._old = None
-
-    def __enter__(self):
-        if threading.current_thread() is threading.main_thread():
-            self._old = signal.signal(signal.SIGINT, self._handler)
-        return self
-
-    def _handler(self, signum, frame):
-        if self.requested:  # a second Ctrl-C: stop at once
-            raise KeyboardInterrupt
-        self.requested = True
-
-    def __exit__(self, *exc):
-        if self._old is not None:
-            signal.signal(signal.SIGINT, self._old)
-
 
 def run_case(case: Case, run_dir, resume: bool = False, stop_after: int | None = None,
              show_progress: bool = True, on_step=None, setup: Setup | None = None) -> RunResult:
@@ -323,7 +301,7 @@ def run_case(case: Case, run_dir, resume: bool = False, stop_after: int | None =
     bar = progress(per.nsteps * per.timestep, "hindcast", unit="s", initial=first * per.timestep) \
         if show_progress else None
     try:
-        with _Interrupt() as interrupt:
+        with StopRequest() as interrupt:
             for n in range(first, per.nsteps):
                 sim.step()
                 done_here += 1

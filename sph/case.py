@@ -378,6 +378,27 @@ def case_mapping(case: Case) -> dict:
     return plain(asdict(case))
 
 
+#: settings a resumed run may change: how far it goes, how often it checkpoints, its words
+RESUMABLE_CHANGES = ("name", "description", "time.t_end", "time.checkpoint_interval", "piston.signal")
+
+
+def resume_settings(case: Case) -> dict[str, object]:
+    """The case's settings as flat ``"table.key": value`` pairs, less ``RESUMABLE_CHANGES``
+    (the piston signal is compared by its contents, not its path): what must be the same
+    for a checkpoint to continue a run bit-for-bit."""
+    flat = {}
+
+    def walk(prefix, value):
+        if isinstance(value, dict):
+            for k, v in value.items():
+                walk(f"{prefix}.{k}" if prefix else k, v)
+        else:
+            flat[prefix] = value
+
+    walk("", case_mapping(case))
+    return {k: v for k, v in flat.items() if k not in RESUMABLE_CHANGES}
+
+
 def load_case(path: str | Path, dx: float | None = None, t_end: float | None = None) -> tuple[Case, Path]:
     """Read and validate a case file; ``dx`` and ``t_end`` override the file's values.
 

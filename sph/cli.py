@@ -3,15 +3,19 @@
 Writes ``DIR/probes.nc`` (probe series, names fixed by issue 5; also rewritten at every
 checkpoint, so a long run can be read while it goes on), ``DIR/snapshots/*.vtu`` (ParaView),
 ``DIR/checkpoint/state.npz`` (restart with ``--resume``) and
-``DIR/plots/<probe>.png``.
+``DIR/plots/<probe>.png``. Ctrl-C writes a checkpoint at the step in progress and prints the
+command that continues; one run at a time writes into a folder (``DIR/.wavechain.lock``).
 """
 
 from __future__ import annotations
 
 import argparse
+import shlex
+import sys
 from pathlib import Path
 
 from wavebase.errors import ConfigError
+from wavebase.runs import folder_lock
 
 
 def register(subparsers) -> None:
@@ -60,19 +64,34 @@ def run(args: argparse.Namespace) -> int:
     case, folder = load_case(args.case, dx=args.dx, t_end=args.t_end)
     out = Path(args.out)
     if args.convergence is not None:
-        return _convergence(args, case, folder, out)
+        with folder_lock(out):
+            return _convergence(args, case, folder, out)
     signal = piston_signal(case, folder)
     sim = Simulation(case, signal, out)
-    if args.resume:
-        sim.resume()
-    out.mkdir(parents=True, exist_ok=True)
-    ds = sim.run(show_progress=True)
-    plot_probes(ds, out / "plots")
+    with folder_lock(out):
+        if args.resume:
+            sim.resume()
+        try:
+            ds = sim.run(show_progress=True)
+        except KeyboardInterrupt:
+            print(f"wavechain flume: interrupted at t = {sim.solver.time:.6g} s (step {sim.solver.step}); checkpoint "
+                  f"and probes.nc written in {out}; continue with: {resume_command(args)}", file=sys.stderr)
+            raise
+        plot_probes(ds, out / "plots")
     n = sim.solver.particles.n
     print(f"{case.name}: {sim.solver.step} steps, {n} particles, t = {sim.solver.time:.4g} s; "
           f"wrote {out / 'probes.nc'}")
     return 0
 
+
+
+def resume_command(args: argparse.Namespace) -> str:
+    """The command line that continues the run of ``args`` from its checkpoint."""
+    words = ["wavechain", "flume", args.case, "--out", args.out]
+    for option, value in (("--dx", args.dx), ("--t-end", args.t_end), ("--threads", args.threads)):
+        if value is not None:
+            words += [option, str(value)]
+    return shlex.join(words + ["--resume"])
 
 
 def _convergence(args, case, folder, out: Path) -> int:

@@ -1,4 +1,5 @@
-"""Output of a flume run: probes.nc, VTK (.vtu) snapshots, checkpoints, probe plots.
+"""Output of a flume run: probes.nc, VTK (.vtu) snapshots with their ParaView collection
+(.pvd), checkpoints, probe plots.
 
 Every file goes through ``wavebase.files`` atomic writers, so an interrupted run never
 leaves a half-written file and the previous checkpoint survives a crash.
@@ -18,7 +19,7 @@ import xarray as xr
 
 from sph.particles import STATE_ARRAYS, Particles
 from wavebase.errors import ConfigError
-from wavebase.files import atomic_path, write_netcdf
+from wavebase.files import atomic_path, write_netcdf, write_text
 
 CHECKPOINT = Path("checkpoint") / "state.npz"
 
@@ -76,6 +77,16 @@ def write_snapshot(particles: Particles, path, time: float) -> Path:
     with atomic_path(path) as tmp:
         meshio.write(str(tmp), mesh, file_format="vtu")
     return path
+
+
+def write_collection(path, snapshots: list[tuple[float, str]]) -> Path:
+    """ParaView collection (.pvd) of ``(time s, file name relative to the .pvd)`` pairs, so
+    that ParaView opens the run's snapshots as one series with their simulated times."""
+    lines = ['<?xml version="1.0"?>',
+             '<VTKFile type="Collection" version="0.1" byte_order="LittleEndian">', "  <Collection>"]
+    lines += [f'    <DataSet timestep="{t:.9g}" group="" part="0" file="{name}"/>' for t, name in snapshots]
+    lines += ["  </Collection>", "</VTKFile>", ""]
+    return write_text("\n".join(lines), path)
 
 
 def write_checkpoint(out_dir, particles: Particles, time: float, step: int, extra: dict) -> Path:

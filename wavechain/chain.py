@@ -12,7 +12,7 @@ sea_state      ``03_sea_state``   sea_state.nc: efth(freq, dir) and S(f) at the 
                                   chosen (storm peak after spin-up by default), hs_map.nc
 signal         ``04_signal``      signal.nc / signal.csv (the piston drive), design.toml (scale
                                   and design wave), irregular.nc (the sea state in the flume)
-sph            ``05_sph``         case.toml (the deck flume), probes.nc, snapshots/*.vtu
+sph            ``05_sph``         case.toml (deck flume), probes.nc, snapshots/ (.vtu, .pvd)
 report         ``report``         report.md, PNG figures and the data file behind each
 =============  =================  ==========================================================
 
@@ -337,8 +337,6 @@ def _run_flume(case, signal, out: Path, show_progress: bool):
 
     write_text("# Deck flume case written by wavechain run (stage sph); model scale, SI units.\n"
                + dump_toml(_plain(case_mapping(case))), out / "case.toml")
-    for old in (out / "snapshots").glob("*.vtu") if (out / "snapshots").is_dir() else ():
-        old.unlink()
     sim = Simulation(case, signal, out)
     t0 = _time.perf_counter()
     probes = sim.run(show_progress=show_progress)

@@ -26,6 +26,7 @@ FAST = {"hindcast.dx": 8000.0, "sph.dx": 0.05, "scale.crest_spacings": 2.0}
 
 def run(args) -> int:
     from wavebase.files import refuse_to_replace_input
+    from wavebase.runs import folder_lock
     from wavechain.chain import dump_chain, load_chain, run_chain
 
     logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(name)s: %(message)s", stream=sys.stderr)
@@ -40,7 +41,8 @@ def run(args) -> int:
     if args.chain is not None:
         refuse_to_replace_input(args.chain, out / "chain.toml", dump_chain(chain))
     t0 = time.perf_counter()
-    run_chain(chain, out, first=args.first, last=args.until)
+    with folder_lock(out):
+        run_chain(chain, out, first=args.first, last=args.until)
     print(f"wavechain run: stages {args.first}..{args.until} done in {time.perf_counter() - t0:.1f} s; "
           f"report {out / 'report' / 'report.md'}" if args.until == "report" else
           f"wavechain run: stages {args.first}..{args.until} done in {time.perf_counter() - t0:.1f} s in {out}")

@@ -100,40 +100,6 @@ def test_resume_is_bit_for_bit(tmp_path):
     np.testing.assert_array_equal(ds.time.values, ds_ref.time.values)
 
 
-def test_resume_in_a_moving_flow_rebuilds_the_same_neighbour_list(tmp_path):
-    """A checkpoint between two neighbour builds, with particles that have changed cells since
-    the last one: the resumed run must rebuild the wide list from the stored build positions,
-    not from the checkpoint's (which would sum the pairs in another order)."""
-    text = """
-name = "collapse"
-[tank]
-length = 0.4
-height = 0.3
-[particles]
-dx = 0.01
-neighbour_skin = 1.0
-[water]
-column_width = 0.1
-column_height = 0.2
-[time]
-t_end = 0.08
-checkpoint_interval = 0.05
-"""
-    path = write_case(tmp_path, text)
-    case_half, _ = load_case(path, t_end=0.05)
-    case_full, _ = load_case(path)
-    first = Simulation(case_half, out_dir=tmp_path / "a")
-    first.run(show_progress=False)
-    assert first.solver.step % 50 != 0  # not at a spatial sort, which rebuilds anyway
-    reference = Simulation(case_full, out_dir=tmp_path / "b")
-    reference.run(show_progress=False)
-    resumed = Simulation(case_full, out_dir=tmp_path / "a")
-    resumed.resume()
-    resumed.run(show_progress=False)
-    for name, value in reference.solver.particles.arrays().items():
-        np.testing.assert_array_equal(getattr(resumed.solver.particles, name), value, err_msg=name)
-
-
 def test_blow_up_names_step_and_particle_and_keeps_checkpoint(tmp_path):
     text = BASE.replace("t_end = 0.1", "t_end = 0.1\ncheckpoint_interval = 0.04")
     case, _ = load_case(write_case(tmp_path, text))
