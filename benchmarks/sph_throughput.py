@@ -99,7 +99,8 @@ def measure(prepared: Simulation, steps: int) -> dict:
     solver = copy.deepcopy(prepared.solver)
     for k in solver.timings:
         solver.timings[k] = 0.0
-    builds0 = solver.verlet.builds
+    verlet = getattr(solver, "verlet", None)  # None: a commit before the Verlet list (A/B runs)
+    builds0 = verlet.builds if verlet is not None else 0
     busy0, own0, t0 = busy_jiffies(), own_jiffies(), time.perf_counter()
     t_sim0 = solver.time
     for _ in range(steps):
@@ -114,7 +115,8 @@ def measure(prepared: Simulation, steps: int) -> dict:
     dt_dsph = 0.2 * 1.2 * np.sqrt(2.0) * case.particles.dx / (20.0 * np.sqrt(g * h_water))
     return {"n": n, "dx": case.particles.dx, "steps": steps, "wall": wall, "t0": t_sim0,
             "rate": n * steps / wall, "other_load": other, "split": split,
-            "sim_per_wall": (solver.time - t_sim0) / wall, "builds": (solver.verlet.builds - builds0) / steps,
+            "sim_per_wall": (solver.time - t_sim0) / wall,
+            "builds": (verlet.builds - builds0) / steps if verlet is not None else 1.0,
             "dt_mean": (solver.time - t_sim0) / steps, "dt_dsph": dt_dsph}
 
 

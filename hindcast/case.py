@@ -38,6 +38,7 @@ import numpy as np
 from hindcast.sources import REGISTRY
 from wavebase.config import choice, dump_toml, from_mapping, load_toml, positive
 from wavebase.errors import ConfigError
+from wavebase.samples import resolve_input
 
 __all__ = ["Case", "load_case", "case_from_mapping", "dump_case", "apply_overrides", "parse_duration"]
 
@@ -345,8 +346,9 @@ def case_from_mapping(data: Mapping[str, Any], base_dir: str | Path = ".", sourc
 
 
 def load_case(path: str | Path, overrides: Mapping[str, Any] | None = None) -> Case:
-    """Read and validate a case file; ``overrides`` (``{"grid.dx": 8000.0}``) replace keys first."""
-    path = Path(path)
+    """Read and validate a case file; ``overrides`` (``{"grid.dx": 8000.0}``) replace keys first.
+    A path that names no file may name a shipped sample (:func:`wavebase.samples.resolve_input`)."""
+    path = resolve_input(path, folder=".")
     data = load_toml(path)
     if overrides:
         data = apply_overrides(data, overrides)

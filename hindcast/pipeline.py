@@ -232,6 +232,18 @@ def _write_outputs(setup: Setup, rec: _Records, run_dir: Path) -> dict:
 
 # ------------------------------------------------------------------------------- run
 
+def _remove_earlier_run(run_dir: Path) -> None:
+    """Before a fresh run: the results and hot start of an earlier run in ``run_dir`` go, with a
+    warning naming them, so the folder never holds a new case.toml beside old results."""
+    old = [run_dir / OUTPUT_NAMES[k] for k in ("fields", "points", "spectra", "hotstart", "records")]
+    old = [p for p in old if p.exists()]
+    if any(p.name != OUTPUT_NAMES["records"] for p in old):
+        log.warning("%s: removing %s of an earlier run (this run starts at the case's start; --resume would "
+                    "have continued a hot start)", run_dir, ", ".join(p.name for p in old))
+    for path in old:
+        path.unlink()
+
+
 def run_case(case: Case, run_dir, resume: bool = False, stop_after: int | None = None,
              show_progress: bool = True, on_step=None, setup: Setup | None = None) -> RunResult:
     """Run a case into ``run_dir`` (see the module docstring).
@@ -285,10 +297,8 @@ def run_case(case: Case, run_dir, resume: bool = False, stop_after: int | None =
         sim = Simulation(model, per.timestep, start=per.t0, initial=case.physics.initial)
         rec = _Records(len(sites))
         rec.add(sim, sites)
+        _remove_earlier_run(run_dir)
         write_text(case_text, case_path)
-        for stale in (hot, rec_path):
-            if stale.exists():
-                stale.unlink()
     out_every = int(round(per.output_interval / per.timestep))
     rst_every = int(round(per.restart_interval / per.timestep))
 

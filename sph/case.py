@@ -54,6 +54,7 @@ from sph.kernels import kernel_id
 from sph.scheme import CORRECTION_IDS, DIFFUSION_IDS, EOS_IDS, SHIFTING_IDS, WALL_SLIP_IDS
 from wavebase.config import choice, from_mapping, load_toml, positive
 from wavebase.errors import ConfigError
+from wavebase.samples import resolve_input
 
 
 @dataclass(frozen=True)
@@ -409,7 +410,7 @@ def load_case(path: str | Path, dx: float | None = None, t_end: float | None = N
     ConfigError
         Missing file, bad TOML, unknown key, bad type or out-of-range value.
     """
-    path = Path(path)
+    path = resolve_input(path)
     data = load_toml(path)
     case = from_mapping(Case, data, where=str(path))
     if dx is not None:

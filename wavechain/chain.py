@@ -109,13 +109,15 @@ def _buoy_path(chain: Chain, case) -> str:
 
 
 # ------------------------------------------------------------------------ stages
-def stage_hindcast(chain: Chain, run_dir: Path, show_progress: bool = True) -> str:
-    """Hindcast the storm into ``01_hindcast`` (:func:`hindcast.pipeline.run_case`)."""
-    from hindcast.pipeline import run_case
+def stage_hindcast(chain: Chain, run_dir: Path, show_progress: bool = True, resume: bool = False) -> str:
+    """Hindcast the storm into ``01_hindcast`` (:func:`hindcast.pipeline.run_case`); with
+    ``resume``, from the hot start there if there is one."""
+    from hindcast.pipeline import OUTPUT_NAMES, run_case
 
     case = _hindcast_case(chain)
     out = _folder(run_dir, "hindcast")
-    result = run_case(case, out, show_progress=show_progress)
+    resume = resume and (out / OUTPUT_NAMES["hotstart"]).is_file()
+    result = run_case(case, out, resume=resume, show_progress=show_progress)
     with xr.open_dataset(out / "points.nc") as pts:
         hs = pts["hs"].max("time")
         peak = ", ".join(f"{s} {float(v):.2f} m" for s, v in zip(pts["site"].values, hs.values))
@@ -331,22 +333,27 @@ def _deck_flume(chain: Chain, design: dict, signal: Path, dx: float | None = Non
         f"{flume.crest / dx:.2f} dx; peak wavelength {float(wavelength(1.0 / flume.period, h)):.3g} m"))
 
 
-def _run_flume(case, signal, out: Path, show_progress: bool):
+def _run_flume(case, signal, out: Path, show_progress: bool, resume: bool = False):
+    """Run the flume ``case`` into ``out`` (with ``resume``, from its checkpoint there if any)."""
     from sph.case import case_mapping
+    from sph.io import CHECKPOINT
     from sph.simulation import Simulation
 
     write_text("# Deck flume case written by wavechain run (stage sph); model scale, SI units.\n"
                + dump_toml(_plain(case_mapping(case))), out / "case.toml")
     sim = Simulation(case, signal, out)
+    if resume and (out / CHECKPOINT).is_file():
+        sim.resume()
     t0 = _time.perf_counter()
     probes = sim.run(show_progress=show_progress)
     return sim, probes, _time.perf_counter() - t0
 
 
-def stage_sph(chain: Chain, run_dir: Path, show_progress: bool = True) -> str:
+def stage_sph(chain: Chain, run_dir: Path, show_progress: bool = True, resume: bool = False) -> str:
     """Run the SPH deck flume driven by ``04_signal/signal.nc`` into ``05_sph`` (and, with
     ``[sph] convergence = 3``, at two coarser spacings into ``05_sph/convergence/dx_<dx>/``,
-    with the GCI table ``05_sph/convergence.csv``)."""
+    with the GCI table ``05_sph/convergence.csv``). With ``resume`` every flume run continues
+    from its checkpoint, if it has one (a finished one just reads back its records)."""
     sig_dir = Path(run_dir) / FOLDERS["signal"]
     design = load_toml(_need(sig_dir / "design.toml", "sph"))
     signal_path = _need(sig_dir / "signal.nc", "sph").resolve()
@@ -365,11 +372,11 @@ def stage_sph(chain: Chain, run_dir: Path, show_progress: bool = True) -> str:
             level = out / "convergence" / f"dx_{dx:.6g}"
             level.mkdir(parents=True, exist_ok=True)
             _, runs[dx], _ = _run_flume(_deck_flume(chain, design, signal_path, dx, dxs[-1]), signal, level,
-                                        show_progress)
+                                        show_progress, resume)
         case = _deck_flume(chain, design, signal_path, fine, dxs[-1])
     else:
         case = _deck_flume(chain, design, signal_path)
-    sim, probes, wall = _run_flume(case, signal, out, show_progress)
+    sim, probes, wall = _run_flume(case, signal, out, show_progress, resume)
     if chain.sph.convergence:
         t_from = max(float(design["signal"].get("t_focus", 0.0)) - float(design["sea_state"]["tp_model"]), 0.0)
         t_end = float(probes["time"].values[-1])
@@ -435,6 +442,25 @@ STAGE_TABLES = {"hindcast": ("hindcast",), "compare": (), "sea_state": ("sea_sta
                 "signal": ("scale", "signal", "seed"), "sph": ("deck", "sph"), "report": ()}
 
 
+#: stages that continue from a hot start or checkpoint under ``wavechain run --resume``
+RESUMABLE_STAGES = ("hindcast", "sph")
+STAGES_DONE = "stages.toml"
+
+
+def stages_done(run_dir) -> list[str]:
+    """The stages finished in the run folder ``run_dir``, in order (``run_dir/stages.toml``)."""
+    path = Path(run_dir) / STAGES_DONE
+    if not path.is_file():
+        return []
+    names = load_toml(path).get("done", [])
+    return [name for name in STAGES if name in names]
+
+
+def _write_stages_done(run_dir: Path, names: list[str]) -> None:
+    write_text("# Stages of wavechain run finished in this folder (wavechain run --resume starts after them).\n"
+               + dump_toml({"done": list(names)}), Path(run_dir) / STAGES_DONE)
+
+
 def _check_kept_stages(chain: Chain, run_dir: Path, first: str) -> None:
     """Refuse ``--from first`` if a stage before it was run with other settings than ``chain``'s:
     its files would no longer be what DIR/chain.toml says made them."""
@@ -456,13 +482,16 @@ def _check_kept_stages(chain: Chain, run_dir: Path, first: str) -> None:
 
 
 def run_chain(chain: Chain, run_dir, first: str = "hindcast", last: str = "report", show_progress: bool = True,
-              echo=print) -> dict:
+              echo=print, resume: bool = False) -> dict:
     """Run the stages ``first`` .. ``last`` of ``chain`` into ``run_dir``.
 
     Writes ``run_dir/chain.toml`` (the resolved chain). With ``first`` later than the first stage
     the stages before it are kept: their tables of ``chain`` must equal those recorded in
     ``run_dir/chain.toml`` (else ConfigError), and their resolved choices are carried over.
-    Returns ``{stage: (summary, seconds)}``.
+    ``run_dir/stages.toml`` lists the stages finished in the folder; with ``resume`` the run
+    starts at the first of ``first`` .. ``last`` not finished there, and that stage continues
+    from its hot start (hindcast) or checkpoint (sph) if it has one: after Ctrl-C, which
+    writes them, nothing is lost. Returns ``{stage: (summary, seconds)}``.
 
     Raises
     ------
@@ -477,11 +506,22 @@ def run_chain(chain: Chain, run_dir, first: str = "hindcast", last: str = "repor
     if i1 < i0:
         raise ConfigError(f"--until {last} comes before --from {first}")
     run_dir = Path(run_dir)
+    if resume:
+        finished = stages_done(run_dir)
+        pending = [name for name in STAGES[i0:i1 + 1] if name not in finished]
+        if not pending:
+            if echo is not None:
+                echo(f"wavechain run --resume: stages {first}..{last} are finished in {run_dir}; nothing to do")
+            return {}
+        first = pending[0]
+        i0 = STAGES.index(first)
     if i0 > 0:
         _check_kept_stages(chain, run_dir, first)
         chain = dataclasses.replace(chain, resolved=_resolved(chain, run_dir))  # kept stages' choices
     run_dir.mkdir(parents=True, exist_ok=True)
     write_text(dump_chain(chain), run_dir / "chain.toml")
+    finished = list(STAGES[:i0])  # kept (checked above); those from `first` on are redone
+    _write_stages_done(run_dir, finished)
     from wavebase.progress import progress
 
     done = {}
@@ -492,13 +532,16 @@ def run_chain(chain: Chain, run_dir, first: str = "hindcast", last: str = "repor
                 bar.set_description(f"chain: {name}")
             t0 = _time.perf_counter()
             try:
-                summary = STAGE_FUNCTIONS[name](chain, run_dir, show_progress)
+                more = {"resume": True} if resume and name == first and name in RESUMABLE_STAGES else {}
+                summary = STAGE_FUNCTIONS[name](chain, run_dir, show_progress, **more)
             except StageError:
                 raise
             except (WavechainError, ValueError, OSError, KeyError) as exc:
                 raise StageError(f"stage {name}: {exc}") from exc
             seconds = _time.perf_counter() - t0
             done[name] = (summary, seconds)
+            finished.append(name)
+            _write_stages_done(run_dir, finished)
             if name in ("signal", "sph"):
                 chain = dataclasses.replace(chain, resolved=_resolved(chain, run_dir))
                 write_text(dump_chain(chain), run_dir / "chain.toml")

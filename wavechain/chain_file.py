@@ -27,6 +27,7 @@ import numpy as np
 import wavechain
 from wavebase.config import choice, dump_toml, from_mapping, load_toml, positive
 from wavebase.errors import ConfigError
+from wavebase.samples import resolve_input, sample_path
 
 __all__ = [
     "ChainInfo", "HindcastStage", "SeaStateStage", "ScaleStage", "SignalStage", "DeckStage", "SphStage",
@@ -34,7 +35,7 @@ __all__ = [
     "STAGES", "FOLDERS",
 ]
 
-DEFAULT_CHAIN = Path(__file__).resolve().parents[1] / "data" / "chain.toml"
+DEFAULT_CHAIN = sample_path("chain.toml")  # shipped with the package (wavebase.samples)
 # the stages in order (``wavechain run --from/--until``) and the run folder each writes
 STAGES = ("hindcast", "compare", "sea_state", "signal", "sph", "report")
 FOLDERS = {"hindcast": "01_hindcast", "compare": "02_compare", "sea_state": "03_sea_state",
@@ -267,7 +268,7 @@ def chain_from_mapping(data: Mapping[str, Any], base_dir=".", source: str = "cha
 
 def load_chain(path=None, overrides: Mapping[str, Any] | None = None) -> Chain:
     """Read a chain file (default ``data/chain.toml``); ``overrides`` ``{"table.key": value}``."""
-    path = Path(path) if path is not None else DEFAULT_CHAIN
+    path = resolve_input(path, folder=".") if path is not None else DEFAULT_CHAIN
     data = load_toml(path)
     for key, value in (overrides or {}).items():
         if key.count(".") != 1:

@@ -2,7 +2,7 @@
 
 ::
 
-    wavechain run [CHAIN.toml] [--out DIR] [--seed N] [--fast] [--from STAGE] [--until STAGE]
+    wavechain run [CHAIN.toml] [--out DIR] [--seed N] [--fast] [--from STAGE] [--until STAGE] [--resume]
                   [--set TABLE.KEY=VALUE ...]
 """
 
@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 import logging
+import shlex
 import sys
 import time
 from pathlib import Path
@@ -42,11 +43,28 @@ def run(args) -> int:
         refuse_to_replace_input(args.chain, out / "chain.toml", dump_chain(chain))
     t0 = time.perf_counter()
     with folder_lock(out):
-        run_chain(chain, out, first=args.first, last=args.until)
+        try:
+            run_chain(chain, out, first=args.first, last=args.until, resume=args.resume)
+        except KeyboardInterrupt:
+            print(f"wavechain run: interrupted; the hot start or checkpoint of the stage in progress is written in "
+                  f"{out}; continue with: {resume_command(args, out)}", file=sys.stderr)
+            raise
     print(f"wavechain run: stages {args.first}..{args.until} done in {time.perf_counter() - t0:.1f} s; "
           f"report {out / 'report' / 'report.md'}" if args.until == "report" else
           f"wavechain run: stages {args.first}..{args.until} done in {time.perf_counter() - t0:.1f} s in {out}")
     return 0
+
+
+def resume_command(args, out: Path) -> str:
+    """The command line that continues the chain run of ``args`` in ``out``."""
+    words = ["wavechain", "run"] + ([args.chain] if args.chain else []) + ["--out", str(out)]
+    words += ["--fast"] if args.fast else []
+    words += ["--seed", str(args.seed)] if args.seed is not None else []
+    words += ["--from", args.first] if args.first != "hindcast" else []
+    words += ["--until", args.until] if args.until != "report" else []
+    for item in args.set or []:
+        words += ["--set", item]
+    return shlex.join(words + ["--resume"])
 
 
 def register(subparsers) -> None:
@@ -74,6 +92,10 @@ def register(subparsers) -> None:
                    help="first stage to run, reading the earlier stages' files from DIR (one of %(choices)s)")
     p.add_argument("--until", default="report", choices=STAGES, metavar="STAGE",
                    help="last stage to run (default report)")
+    p.add_argument("--resume", action="store_true",
+                   help="continue an interrupted run in DIR: the stages finished there (DIR/stages.toml) are kept and "
+                        "the first unfinished one continues from its hot start (hindcast) or checkpoint (sph); Ctrl-C "
+                        "writes those and prints this command")
     p.add_argument("--set", action="append", metavar="TABLE.KEY=VALUE",
                    help="override a chain-file key, TOML value in the chain file's units, e.g. --set sph.dx=0.03 "
                         "(m) or --set signal.kind=\"irregular\" (repeatable)")

@@ -164,6 +164,45 @@ def test_stage_rerun_from_files_reproduces_it(tiny_run, tmp_path):
     assert (copy / "report" / "peaks.csv").stat().st_mtime_ns == report_mtime  # --until sph: no report
 
 
+def test_ctrl_c_in_the_sph_stage_and_run_resume_continue_bit_for_bit(tiny_run, tmp_path):
+    """A real SIGINT to a real `wavechain run` in its SPH stage: it writes the flume's checkpoint
+    and prints the command that continues; `wavechain run --resume` keeps the finished stages and
+    gives the uninterrupted run's probe series bit for bit (the interrupted run was asked for a
+    later end, which --resume may change, so that the interrupt surely lands inside the stage)."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    from wavechain.chain import stages_done
+
+    chain, out = tiny_run
+    copy = tmp_path / "run"
+    shutil.copytree(out, copy)
+    shutil.rmtree(copy / "05_sph")  # so that its snapshots appear only as the new run makes them
+    env = dict(os.environ, WAVECHAIN_PROGRESS="0", NUMBA_NUM_THREADS="1")
+    proc = subprocess.Popen([sys.executable, "-c", "import sys; from wavechain.cli import main; sys.exit(main())",
+                             "run", str(chain), "--out", str(copy), "--from", "sph", "--set", "sph.t_end=3.0"],
+                            env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    snapshot = copy / "05_sph" / "snapshots" / "chain_deck_00001.vtu"  # t = 0.1 s: stepping
+    deadline = time.monotonic() + 300
+    while not snapshot.exists():
+        assert proc.poll() is None and time.monotonic() < deadline, proc.stderr.read() if proc.poll() else "timeout"
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, err
+    assert "continue with: wavechain run" in err and "--resume" in err and "sph.t_end=3.0" in err
+    assert stages_done(copy) == ["hindcast", "compare", "sea_state", "signal"]
+    assert (copy / "05_sph" / "checkpoint" / "state.npz").is_file()
+    assert main(["run", str(chain), "--out", str(copy), "--resume"]) == 0
+    xr.testing.assert_identical(xr.load_dataset(out / "05_sph" / "probes.nc"),
+                                xr.load_dataset(copy / "05_sph" / "probes.nc"))
+    assert stages_done(copy) == list(STAGES)
+    assert main(["run", str(chain), "--out", str(copy), "--resume"]) == 0  # all finished: nothing to do
+
+
 def test_same_seed_same_numbers_other_seed_other_phases(tiny_run, tmp_path):
     chain_path, out = tiny_run
     chain = load_chain(chain_path)

@@ -92,6 +92,28 @@ def test_resume_after_interrupts_is_bit_for_bit(reduced_run, tmp_path):
             np.testing.assert_array_equal(a["time"].values, b["time"].values)
 
 
+def test_an_interrupted_rerun_leaves_no_old_results_beside_its_case(reduced_run, tmp_path, caplog):
+    """A fresh run into a finished run's folder: the old results and hot start go at once, with
+    a warning naming them, so an interrupt leaves the new case.toml only with its own hot start."""
+    import shutil
+
+    run = tmp_path / "rerun"
+    shutil.copytree(reduced_run, run)
+    other = load_case(SAMPLE, {**OVERRIDES, "boundary.gamma": 2.0})
+
+    def ctrl_c(sim):
+        if sim.step_count == 2:
+            signal.raise_signal(signal.SIGINT)
+
+    with caplog.at_level(logging.WARNING), pytest.raises(KeyboardInterrupt):
+        run_case(other, run, show_progress=False, on_step=ctrl_c)
+    assert "removing fields.nc, points.nc, spectra.nc, hotstart.npz" in caplog.text
+    assert not any((run / n).exists() for n in ("fields.nc", "points.nc", "spectra.nc"))
+    assert load_case(run / "case.toml") == other and (run / "hotstart.npz").is_file()
+    done = run_case(other, run, resume=True, show_progress=False)
+    assert done.complete and (run / "points.nc").is_file()
+
+
 def test_resume_refuses_another_case_or_no_hotstart(reduced_run, tmp_path):
     other = load_case(SAMPLE, {**OVERRIDES, "boundary.gamma": 2.0})
     with pytest.raises(ConfigError, match="different case"):
