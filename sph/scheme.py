@@ -156,10 +156,14 @@ def equation_of_state(rho, kind, prm, p):
             p[i] = pressure_from_density(rho[i], prm)
 
 
-@numba.njit(cache=True, parallel=True, fastmath=PAIR_FASTMATH)
+@numba.njit(cache=True, parallel=True)
 def pair_factors(distance, prm):
     """Kernel gradient factor F(r_ij) (1/m^4, ``sph.kernels``) of every pair of the list from
-    its ``distance`` (m), computed once per step and read by all the gradient passes."""
+    its ``distance`` (m), computed once per step and read by all the gradient passes.
+
+    No fastmath here: this loop runs over pairs, so the threads' chunks (and with them which
+    pairs the vectorised body and which the scalar remainder compute) change with the thread
+    count, and only strict IEEE arithmetic gives the same bits on both paths."""
     factor = np.empty(distance.size)
     for k in prange(distance.size):
         factor[k] = kernel_gradient_factor(distance[k], prm.h, prm.kernel)

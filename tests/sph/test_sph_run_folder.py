@@ -189,3 +189,23 @@ def test_a_shorter_rerun_leaves_no_snapshot_of_the_earlier_run(tmp_path):
     assert names == ["collapse_00000.vtu", "collapse_00001.vtu"]
     pvd = (out / "snapshots" / "collapse.pvd").read_text()
     assert pvd.count("<DataSet") == 2 and 'timestep="0.04"' in pvd and "collapse_00001.vtu" in pvd
+
+
+def test_results_do_not_depend_on_the_thread_count(tmp_path):
+    """Every loop writes its own particles' or pairs' rows and sums in a fixed order, so one
+    thread and two give the same bits (a resumed run may use another thread count)."""
+    import numba
+
+    case, _ = load_case(write_case(tmp_path, COLLAPSE.replace("t_end = 0.12", "t_end = 0.3")))
+    runs = []
+    before = numba.get_num_threads()
+    try:
+        for threads in (1, min(2, numba.config.NUMBA_NUM_THREADS)):
+            numba.set_num_threads(threads)
+            sim = Simulation(case)
+            sim.run(show_progress=False)
+            runs.append(sim.solver.particles.arrays())
+    finally:
+        numba.set_num_threads(before)
+    for name, value in runs[0].items():
+        np.testing.assert_array_equal(runs[1][name], value, err_msg=name)
