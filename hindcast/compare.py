@@ -101,6 +101,18 @@ def buoy_folder_name(site: str, path) -> str:
     return name or re.sub(r"[^A-Za-z0-9_-]+", "_", Path(path).stem) or "buoy"
 
 
+def _check_same_case(results: xr.Dataset, case_path: Path) -> None:
+    """Refuse results stamped with another case than the run folder's ``case.toml``."""
+    import hashlib
+
+    stamp = results.attrs.get("case_sha1")
+    if stamp is None:  # written before the stamp existed: nothing to check against
+        return
+    if hashlib.sha1(case_path.read_text().encode()).hexdigest() != stamp:
+        raise WavechainError(f"{case_path.parent}: the results there were made by another case than {case_path.name} "
+                             "(a later run into the folder did not finish?); rerun the hindcast into it")
+
+
 def compare_run(run_dir, buoy_path, spinup_s: float | None = None, site: str | None = None,
                 figures: bool = True, max_distance: float | None = None) -> CompareResult:
     """Score a run against a buoy; see the module docstring. ``max_distance`` (m): the
@@ -114,11 +126,13 @@ def compare_run(run_dir, buoy_path, spinup_s: float | None = None, site: str | N
         spin-up within the run, an unknown site, a buoy farther than ``max_distance`` from the node.
     """
     run_dir = Path(run_dir)
-    case = load_toml(run_dir / OUTPUT_NAMES["case"])
+    case_path = run_dir / OUTPUT_NAMES["case"]
+    case = load_toml(case_path)
     start = np.datetime64(case["period"]["start"], "ns")
     spinup = float(case["period"].get("spinup", 0.0)) if spinup_s is None else float(spinup_s)
     interval = float(case["period"].get("output_interval", 1800.0))
     points = _open(run_dir / OUTPUT_NAMES["points"])
+    _check_same_case(points, case_path)
     record = buoys.read_buoy(buoy_path)
     site = _choose_site(points, record, site)
     sel = points.sel(site=site)

@@ -29,6 +29,7 @@ run's ``case.toml`` is refused.
 
 from __future__ import annotations
 
+import hashlib
 import logging
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -212,10 +213,16 @@ def _points_dataset(setup: Setup, fields: xr.Dataset) -> xr.Dataset:
     return ds
 
 
+def case_digest(case: Case) -> str:
+    """SHA-1 of the resolved case text (``case.toml`` of the run), stamped on every result file
+    as the attribute ``case_sha1`` so that a reader can tell results from another case."""
+    return hashlib.sha1(dump_case(case).encode()).hexdigest()
+
+
 def _write_outputs(setup: Setup, rec: _Records, run_dir: Path) -> dict:
     case = setup.case
     attrs = {"case": case.name, "start": case.period.start, "end": case.period.end,
-             "spinup_s": case.period.spinup, "timestep_s": case.period.timestep}
+             "spinup_s": case.period.spinup, "timestep_s": case.period.timestep, "case_sha1": case_digest(case)}
     fields = fields_dataset(setup.grid, rec.times, rec.params)
     fields.attrs.update(attrs)
     paths = {"fields": write_netcdf(fields, run_dir / OUTPUT_NAMES["fields"])}

@@ -29,7 +29,7 @@ import numpy as np
 import xarray as xr
 
 from hindcast.case import Case, dump_case
-from hindcast.pipeline import OUTPUT_NAMES, run_case
+from hindcast.pipeline import OUTPUT_NAMES, case_digest, run_case
 from wavebase.errors import ConfigError
 from wavebase.files import write_netcdf, write_text
 from wavebase.progress import progress
@@ -112,10 +112,45 @@ def _client(scheduler, nworkers: int, processes: bool, connect_timeout: str = "2
         cluster = LocalCluster(n_workers=nworkers, threads_per_worker=1, processes=processes,
                                dashboard_address=None, **kwargs)
         return Client(cluster), cluster
-    try:
-        return Client(scheduler, timeout=connect_timeout), None
-    except (OSError, TimeoutError, ValueError) as exc:
+    return _connect(scheduler, connect_timeout), None
+
+
+def _connect(scheduler: str, connect_timeout: str):
+    """A Client of the scheduler at ``scheduler``, or a ConfigError within about
+    ``connect_timeout``: Dask's own timeout covers reaching the port, not a server there that
+    accepts and never answers (the Client then waits for ever) or answers in another protocol
+    (Dask then reads a garbage frame length: a MemoryError), so the attempt runs in a thread
+    that is given up on at the deadline."""
+    import threading
+
+    from dask.distributed import Client
+    from dask.utils import parse_timedelta
+
+    seconds = parse_timedelta(connect_timeout)
+    outcome = {}
+
+    def attempt():
+        try:
+            # not the process's default scheduler: a half-made client must not take over the
+            # dask computations of everything else (xarray's lazy reads) if the attempt fails
+            outcome["client"] = Client(scheduler, timeout=connect_timeout, set_as_default=False)
+        except BaseException as exc:  # noqa: BLE001 - reported below, in the caller's thread
+            outcome["error"] = exc
+
+    thread = threading.Thread(target=attempt, name="dask-connect", daemon=True)
+    thread.start()
+    thread.join(seconds + 5.0)
+    if "client" in outcome:
+        return outcome["client"]
+    if thread.is_alive():
+        raise ConfigError(f"--scheduler {scheduler}: something accepts connections there but no Dask scheduler "
+                          f"answered within {seconds:g} s; check the address and port (a scheduler prints its "
+                          "tcp:// address when it starts)")
+    exc = outcome.get("error")
+    if isinstance(exc, (OSError, TimeoutError)):
         raise ConfigError(f"--scheduler {scheduler}: cannot connect to a Dask scheduler ({exc})") from None
+    raise ConfigError(f"--scheduler {scheduler}: what answers there is not a Dask scheduler "
+                      f"({type(exc).__name__}: {str(exc)[:120]})") from None
 
 
 def run_windows(case: Case, run_dir, window_s: float, spinup_s: float, scheduler: str | None = None,
@@ -189,7 +224,7 @@ def merge_windows(case: Case, windows, folders, run_dir) -> dict:
         else:
             merged = xr.concat(parts, dim="time", data_vars="minimal", coords="minimal", compat="override",
                                join="override", combine_attrs="override")
-            merged.attrs.update(start=case.period.start, end=case.period.end,
+            merged.attrs.update(start=case.period.start, end=case.period.end, case_sha1=case_digest(case),
                                 windows=len(windows),
                                 window_spinup_s=_seconds(windows[-1].keep_start - windows[-1].run_start)
                                 if len(windows) > 1 else 0.0)

@@ -128,3 +128,17 @@ def test_two_buoys_leave_two_result_folders(run_dir, tmp_path):
     assert twin != "MAZARA", "the copy must carry another buoy name"
     assert (run_dir / "compare" / "MAZARA" / "skill.csv").is_file()
     assert (run_dir / "compare" / twin / "skill.csv").is_file()
+
+
+def test_compare_refuses_results_of_another_case(run_dir, tmp_path, capsys):
+    """Issue 14, item 2: results stamped (attribute case_sha1) with another case than the
+    folder's case.toml are not scored."""
+    import shutil
+
+    copy = tmp_path / "run"
+    shutil.copytree(run_dir, copy)
+    assert xr.open_dataset(copy / "points.nc").attrs["case_sha1"]
+    case = copy / "case.toml"
+    case.write_text(case.read_text().replace("gamma = 3.3", "gamma = 2.0"))
+    assert main(["compare", str(copy), str(DATA / "buoy_mazara.nc")]) == 2
+    assert "made by another case than case.toml" in capsys.readouterr().err

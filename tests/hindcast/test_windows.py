@@ -58,3 +58,39 @@ def test_windows_cli_options(tmp_path, capsys):
     case = load_case(SAMPLE, {**SMALL, "period.end": "2019-11-12T02:00:00"})
     with pytest.raises(ConfigError, match="--scheduler tcp://127.0.0.1:9: cannot connect"):
         run_windows(case, tmp_path, 3600.0, 3600.0, scheduler="tcp://127.0.0.1:9", connect_timeout="1s")
+
+
+@pytest.mark.parametrize("reply", [b"", b"HTTP/1.1 200 OK\r\nContent-Length: 5\r\n\r\nhello"])
+def test_a_port_that_answers_but_is_no_scheduler_gives_a_clear_error_in_time(tmp_path, reply):
+    """Issue 14, item 7: a server that accepts and stays silent, or speaks another protocol."""
+    import socket
+    import threading
+    import time
+
+    server = socket.socket()
+    server.bind(("127.0.0.1", 0))
+    server.listen(4)
+    held = []
+
+    def serve():
+        while True:
+            try:
+                conn, _ = server.accept()
+            except OSError:
+                return
+            held.append(conn)
+            if reply:
+                conn.sendall(reply)
+
+    threading.Thread(target=serve, daemon=True).start()
+    address = f"tcp://127.0.0.1:{server.getsockname()[1]}"
+    case = load_case(SAMPLE, {**SMALL, "period.end": "2019-11-12T02:00:00"})
+    t0 = time.monotonic()
+    try:
+        with pytest.raises(ConfigError, match=rf"--scheduler {address}: .*(no Dask scheduler|not a Dask scheduler)"):
+            run_windows(case, tmp_path, 3600.0, 3600.0, scheduler=address, connect_timeout="1s")
+    finally:
+        server.close()
+        for conn in held:
+            conn.close()
+    assert time.monotonic() - t0 < 30
