@@ -25,7 +25,7 @@ import numpy as np
 import xarray as xr
 
 from wavebase.errors import ConfigError
-from wavebase.files import atomic_path
+from wavebase.files import atomic_path, read_npz
 
 __all__ = ["RunOutput", "fields_dataset", "spectra_dataset", "nearest_wet_nodes",
            "write_restart", "read_restart", "PARAMETER_ATTRS"]
@@ -187,11 +187,7 @@ def read_restart(path: str | os.PathLike) -> dict:
     ConfigError
         If the file is missing or is not a hindcast restart file.
     """
-    try:
-        with np.load(path, allow_pickle=False) as z:
-            data = {k: z[k] for k in z.files}
-    except (OSError, ValueError) as exc:
-        raise ConfigError(f"{path}: cannot read restart file ({exc})") from exc
+    data = read_npz(path, "the hot start (restart file)", "run without --resume to start afresh")
     if str(data.get("format", "")) != "wavechain-hindcast-restart-1":
         raise ConfigError(f"{path}: not a wavechain hindcast restart file")
     data["start"] = str(data["start"])

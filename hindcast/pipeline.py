@@ -46,7 +46,7 @@ from hindcast.output import PARAMETER_ATTRS, fields_dataset, spectra_dataset
 from hindcast.parameters import PARAMETER_NAMES, integral_parameters
 from hindcast.spectral import SpectralGrid, cartesian_to_nautical
 from wavebase.errors import ConfigError, LimitExceeded
-from wavebase.files import atomic_path, write_netcdf, write_text
+from wavebase.files import atomic_path, read_npz, write_netcdf, write_text
 from wavebase.progress import progress
 from wavebase.runs import StopRequest
 
@@ -177,17 +177,17 @@ class _Records:
     @classmethod
     def load(cls, path, until, nsite):
         rec = cls(nsite)
-        try:
-            with np.load(path, allow_pickle=False) as z:
-                times = z["times"].astype("datetime64[ns]")
-                keep = times <= until
-                rec.times = list(times[keep])
-                params = {name: z[name][keep] for name in PARAMETER_NAMES}
-                rec.params = [{n: params[n][k] for n in PARAMETER_NAMES} for k in range(int(keep.sum()))]
-                rec.spectra = list(z["spectra"][keep])
-        except (OSError, KeyError, ValueError) as exc:
-            raise ConfigError(f"{path}: cannot read the recorded outputs of the run ({exc}); "
-                              "start again without --resume") from None
+        z = read_npz(path, "the recorded outputs of the run")
+        missing = [name for name in ("times", "spectra", *PARAMETER_NAMES) if name not in z]
+        if missing:
+            raise ConfigError(f"{path}: the recorded outputs of the run lack {', '.join(missing)}; "
+                              "start again without --resume")
+        times = z["times"].astype("datetime64[ns]")
+        keep = times <= until
+        rec.times = list(times[keep])
+        params = {name: z[name][keep] for name in PARAMETER_NAMES}
+        rec.params = [{n: params[n][k] for n in PARAMETER_NAMES} for k in range(int(keep.sum()))]
+        rec.spectra = list(z["spectra"][keep])
         return rec
 
 

@@ -19,7 +19,7 @@ import xarray as xr
 
 from sph.particles import STATE_ARRAYS, Particles
 from wavebase.errors import ConfigError
-from wavebase.files import atomic_path, write_netcdf, write_text
+from wavebase.files import atomic_path, read_npz, write_netcdf, write_text
 
 CHECKPOINT = Path("checkpoint") / "state.npz"
 
@@ -112,14 +112,13 @@ def read_checkpoint(out_dir) -> tuple[Particles, float, int, dict]:
     path = Path(out_dir) / CHECKPOINT
     if not path.is_file():
         raise ConfigError(f"--resume: no checkpoint at {path}")
-    with np.load(path) as data:
-        missing = [k for k in STATE_ARRAYS if f"particles_{k}" not in data]
-        if missing:
-            raise ConfigError(f"{path}: checkpoint lacks {', '.join(missing)}")
-        particles = Particles.from_arrays({k: data[f"particles_{k}"] for k in STATE_ARRAYS})
-        extra = {k: np.array(data[k]) for k in data.files
-                 if not k.startswith("particles_") and k not in ("time", "step")}
-        return particles, float(data["time"]), int(data["step"]), extra
+    data = read_npz(path, "the flume checkpoint", "rerun without --resume")
+    missing = [k for k in (*(f"particles_{k}" for k in STATE_ARRAYS), "time", "step") if k not in data]
+    if missing:
+        raise ConfigError(f"{path}: checkpoint lacks {', '.join(missing)}; rerun without --resume")
+    particles = Particles.from_arrays({k: data[f"particles_{k}"] for k in STATE_ARRAYS})
+    extra = {k: v for k, v in data.items() if not k.startswith("particles_") and k not in ("time", "step")}
+    return particles, float(data["time"]), int(data["step"]), extra
 
 
 def plot_probes(ds: xr.Dataset, folder) -> list[Path]:

@@ -56,6 +56,29 @@ def write_text(text: str, path: str | os.PathLike) -> Path:
     return path
 
 
+def read_npz(path: str | os.PathLike, what: str, remedy: str = "start again without --resume") -> dict:
+    """All arrays of the ``.npz`` file ``path`` (no pickles), read at once.
+
+    Raises
+    ------
+    ConfigError
+        If it is missing, truncated or not an npz archive (a zip of .npy arrays): naming the
+        file, ``what`` it should hold and the ``remedy``.
+    """
+    import zipfile
+
+    import numpy as np
+
+    from wavebase.errors import ConfigError
+
+    try:
+        with np.load(path, allow_pickle=False) as archive:
+            return {name: archive[name] for name in archive.files}
+    except (OSError, ValueError, EOFError, KeyError, zipfile.BadZipFile) as exc:
+        raise ConfigError(f"{path}: cannot read {what} ({type(exc).__name__}: {exc}; truncated by a full disk "
+                          f"or a crash?); {remedy}") from None
+
+
 def refuse_to_replace_input(source, target, text: str, option: str = "--out") -> None:
     """Refuse to write ``text`` to ``target`` when ``target`` is the input file ``source`` and
     holds something else (the user's own file, its comments and unresolved settings): a run

@@ -388,3 +388,16 @@ def test_negative_height_or_zero_period_at_the_boundary_is_refused(tmp_path, var
     case = load_case(SAMPLE, {**OVERRIDES, "period.end": "2019-11-12T01:00:00", "files.boundary": str(bad)})
     with pytest.raises(WavechainError, match=message):
         build(case)
+
+
+def test_a_truncated_hot_start_is_a_one_line_error(reduced_run, tmp_path, capsys):
+    """Issue 14, item 4: half a hot start (a full disk, a crash while copying) on --resume."""
+    import shutil
+
+    run = tmp_path / "cut"
+    shutil.copytree(reduced_run, run)
+    hot = run / "hotstart.npz"
+    hot.write_bytes(hot.read_bytes()[: hot.stat().st_size // 2])
+    assert main(["hindcast", str(SAMPLE), "--out", str(run), *REDUCED, "--resume"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "\n" not in err and "hotstart.npz: cannot read the hot start" in err and "without --resume" in err

@@ -209,3 +209,14 @@ def test_results_do_not_depend_on_the_thread_count(tmp_path):
         numba.set_num_threads(before)
     for name, value in runs[0].items():
         np.testing.assert_array_equal(runs[1][name], value, err_msg=name)
+
+
+def test_a_truncated_checkpoint_is_a_one_line_error(tmp_path, capsys):
+    path = write_case(tmp_path, COLLAPSE.replace("t_end = 0.12", "t_end = 0.01"))
+    out = tmp_path / "run"
+    assert main(["flume", str(path), "--out", str(out)]) == 0
+    state = out / "checkpoint" / "state.npz"
+    state.write_bytes(state.read_bytes()[:1000])
+    assert main(["flume", str(path), "--out", str(out), "--resume"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "\n" not in err and "state.npz: cannot read the flume checkpoint" in err
