@@ -18,7 +18,7 @@ boundary (ERA5 swh/pp1d|mwp/mwd; "" = no boundary forcing), buoy (optional, for
 lat_min, lat_max (deg). ``[grid]`` projection, dx, dy (m), node_on (an output point to put
 a node on, "" = grid anchored at the region centre), depth ("sample"|"mean"), min_depth (m).
 ``[spectral]`` fmin, fmax (Hz), nfreq, ndir. ``[period]`` start, end, timestep (s), spinup
-(s), output_interval (s), restart_interval (s). ``[boundary]`` source ("parametric": JONSWAP
+(s), output_interval (s), restart_interval (s; default 6 h). ``[boundary]`` source ("parametric": JONSWAP
 from ERA5 wave parameters | "spectra": point spectra read by wavespectra ``read_<reader>`` |
 "none"), reader, gamma, dspr (deg), land_fill ("nearest"), sides. ``[physics]`` the SWAN
 GEN3 KOMEN set (names from :data:`hindcast.sources.REGISTRY`, or "none"). ``[numerics]``
@@ -120,6 +120,9 @@ class SpectralConfig:
             raise ConfigError(f"[spectral] nfreq, ndir: expected at least 3 each, got {self.nfreq}, {self.ndir}")
 
 
+DEFAULT_RESTART_INTERVAL = 6 * 3600.0  # s of model time between hot starts unless [period] says
+
+
 @dataclass(frozen=True)
 class Period:
     start: str
@@ -127,7 +130,7 @@ class Period:
     timestep: float = 600.0
     spinup: float = 0.0
     output_interval: float = 3600.0
-    restart_interval: float = 0.0  # 0 = output_interval (resolved on load)
+    restart_interval: float = 0.0  # 0 = every 6 h of model time (whole timesteps; resolved on load)
 
     def __post_init__(self):
         t0, t1 = _time(self.start, "[period] start"), _time(self.end, "[period] end")
@@ -137,8 +140,9 @@ class Period:
         object.__setattr__(self, "end", str(t1)[:19])
         positive("[period] timestep", self.timestep, "s")
         positive("[period] output_interval", self.output_interval, "s")
-        if self.restart_interval == 0.0:
-            object.__setattr__(self, "restart_interval", float(self.output_interval))
+        if self.restart_interval == 0.0:  # a hot start is the whole spectral state: not every output
+            steps = max(int(DEFAULT_RESTART_INTERVAL // self.timestep), 1)
+            object.__setattr__(self, "restart_interval", float(steps * self.timestep))
         positive("[period] restart_interval", self.restart_interval, "s")
         if not self.spinup >= 0:
             raise ConfigError(f"[period] spinup: expected >= 0 s, got {self.spinup}")

@@ -312,6 +312,12 @@ def run_case(case: Case, run_dir, resume: bool = False, stop_after: int | None =
     def checkpoint():
         rec.save(rec_path)  # records first: on resume they are cut at the hot start's time
         sim.save_restart(hot)
+        if not written:
+            written.append(hot)
+            log.info("hot start %s: %.1f MB, rewritten every %g h of model time and at the end "
+                     "([period] restart_interval)", hot, hot.stat().st_size / 1e6, per.restart_interval / 3600.0)
+
+    written = []
 
     done_here = 0
     first = sim.step_count

@@ -34,7 +34,7 @@ def test_sample_case_resolves_every_default_and_round_trips():
     minimal = build(data)
     resolved = tomllib.loads(dump_case(minimal))
     assert resolved["grid"]["dy"] == resolved["grid"]["dx"] == 1000.0
-    assert resolved["period"]["restart_interval"] == resolved["period"]["output_interval"] == 3600.0
+    assert resolved["period"]["output_interval"] == 3600.0 and resolved["period"]["restart_interval"] == 21600.0
     assert resolved["physics"]["quadruplets"] == "dia" and resolved["numerics"]["max_cfl"] == 20.0
     assert resolved["boundary"]["sides"] == ["north", "south", "east", "west"]
 
@@ -103,3 +103,16 @@ def test_overrides_and_durations():
     assert parse_duration("600", "x") == 600.0
     with pytest.raises(ConfigError, match="--windows: expected a duration"):
         parse_duration("a week", "--windows")
+
+
+def test_hot_start_default_is_every_six_hours_in_whole_timesteps():
+    """Issue 17, item 4: a hot start is the whole spectral state; not rewritten every output."""
+    from hindcast.case import Period
+
+    assert Period("2019-11-12T00:00", "2019-11-13T00:00", timestep=600.0).restart_interval == 21600.0
+    assert Period("2019-11-12T00:00", "2019-11-13T00:00", timestep=720.0,
+                  output_interval=3600.0).restart_interval == 21600.0
+    assert Period("2019-11-12T00:00", "2019-11-12T23:20", timestep=700.0,
+                  output_interval=2800.0).restart_interval == 30 * 700.0
+    assert Period("2019-11-12T00:00", "2019-11-13T00:00", timestep=600.0, restart_interval=1200.0).restart_interval \
+        == 1200.0
