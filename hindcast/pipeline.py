@@ -231,7 +231,12 @@ def _write_outputs(setup: Setup, rec: _Records, run_dir: Path) -> dict:
         points.attrs.update(attrs)
         paths["points"] = write_netcdf(points, run_dir / OUTPUT_NAMES["points"])
         spectra = spectra_dataset(setup.model, rec.times, setup.site_nodes, np.stack(rec.spectra))
-        spectra = spectra.assign_coords(name=("site", [s["name"] for s in setup.sites]))
+        # one site convention in every file: the output point's name is the site coordinate, so
+        # points.nc and spectra.nc align by name in xarray (``name`` kept for older readers)
+        names = [s["name"] for s in setup.sites]
+        spectra = spectra.assign_coords(site=("site", names, {"cf_role": "timeseries_id",
+                                                              "long_name": "output point name"}),
+                                        name=("site", names))
         spectra.attrs.update(attrs)
         paths["spectra"] = write_netcdf(spectra, run_dir / OUTPUT_NAMES["spectra"])
     return paths

@@ -68,6 +68,10 @@ def test_spectra_open_with_wavespectra_and_agree_with_points(reduced_run):
     np.testing.assert_allclose(spec.spec.hs().isel(site=0), points["hs"].isel(site=0), rtol=0.05)
     dpm = float(spec.spec.dpm().isel(site=0, time=-1))  # true nautical: rotated by the convergence on output
     assert 260 < dpm % 360 < 320
+    # one site convention (issue 17): the files align by the output point's name
+    hs_points, hs_spectra = xr.align(points["hs"], spec.spec.hs(), join="inner")
+    assert list(hs_points["site"].values) == ["MAZARA"] == list(hs_spectra["site"].values)
+    np.testing.assert_allclose(hs_spectra, hs_points, rtol=0.05)
 
 
 def test_resume_after_interrupts_is_bit_for_bit(reduced_run, tmp_path):
