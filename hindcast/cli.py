@@ -100,7 +100,8 @@ def run_compare(args) -> int:
     spinup = None if args.spinup is None else parse_duration(args.spinup, "--spinup", "h")
     if args.max_distance is not None and not args.max_distance > 0:
         raise ConfigError(f"--max-distance: expected a positive distance in metres (or inf), got {args.max_distance}")
-    result = compare_run(args.run_dir, args.buoy, spinup_s=spinup, site=args.site, max_distance=args.max_distance)
+    result = compare_run(args.run_dir, args.buoy, spinup_s=spinup, site=args.site, max_distance=args.max_distance,
+                         buoy_window_s=args.buoy_window)
     print(result.markdown, end="")
     print(f"wavechain compare: wrote {result.folder}/skill.csv, skill.md and {len(result.figures)} figure(s)")
     return 0
@@ -146,6 +147,10 @@ def register(subparsers) -> None:
     c.add_argument("--site", metavar="NAME",
                    help="output point to compare, a [[output.points]] name (default: the one named like the buoy, "
                         "else the first)")
+    c.add_argument("--buoy-window", type=float, default=None, metavar="S",
+                   help="average the buoy samples over windows of S seconds centred on the model output times "
+                        "before scoring (default: the run's output interval, the usual hourly means; 0 scores the "
+                        "raw samples)")
     c.add_argument("--max-distance", type=float, default=None, metavar="M",
                    help="farthest the buoy may lie from the model node, m (default: two grid cells, 5000 m if the "
                         "case gives no dx; inf = any); a buoy farther away is refused")

@@ -1,7 +1,9 @@
 """``wavechain compare RUN_DIR BUOY_FILE``: a hindcast run scored against a buoy record.
 
 Reads the run's ``points.nc`` (and ``fields.nc``, ``spectra.nc`` for the figures) and a
-buoy file in any layout of :func:`hindcast.buoys.read_buoy`; co-locates them in time with
+buoy file in any layout of :func:`hindcast.buoys.read_buoy`; reduces the buoy to means over
+windows centred on the model output times (the output interval by default,
+``--buoy-window``; 0 keeps the raw samples) and co-locates them in time with
 :func:`hindcast.skill.colocate` (model linearly interpolated to the buoy times, directions
 through sin/cos), skipping the spin-up (default: ``[period] spinup`` of the run's resolved
 ``case.toml``), and scores Hs, Tp, Tm02 and the mean direction (bias, RMSE, scatter index,
@@ -16,6 +18,7 @@ Writes in ``RUN_DIR/compare/<buoy>/`` (one folder per buoy, :func:`buoy_folder_n
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 import re
 from dataclasses import dataclass, field
@@ -114,10 +117,13 @@ def _check_same_case(results: xr.Dataset, case_path: Path) -> None:
 
 
 def compare_run(run_dir, buoy_path, spinup_s: float | None = None, site: str | None = None,
-                figures: bool = True, max_distance: float | None = None) -> CompareResult:
+                figures: bool = True, max_distance: float | None = None,
+                buoy_window_s: float | None = None) -> CompareResult:
     """Score a run against a buoy; see the module docstring. ``max_distance`` (m): the
     farthest the buoy may lie from the model node (default :func:`max_buoy_distance`, two grid
-    cells; ``inf`` to score any).
+    cells; ``inf`` to score any). ``buoy_window_s`` (s): the buoy samples are averaged over
+    windows this long centred on the model output times (:func:`hindcast.skill.centred_means`;
+    default the run's output interval; 0 scores the raw samples).
 
     Raises
     ------
@@ -151,11 +157,21 @@ def compare_run(run_dir, buoy_path, spinup_s: float | None = None, site: str | N
                 "[[output.points]], or pass --max-distance (m) to score it anyway")
     model = model_frame(points, site)
     tolerance = pd.Timedelta(seconds=max(interval, 1800.0))
+    window = interval if buoy_window_s is None else float(buoy_window_s)
+    if not window >= 0.0:
+        raise WavechainError(f"--buoy-window: expected a window >= 0 s, got {buoy_window_s}")
+    if window > 0.0:
+        record = dataclasses.replace(record, data=skill.centred_means(record.data, model.index,
+                                                                      pd.Timedelta(seconds=window)))
+        log.info("%s: buoy samples averaged over %g min windows centred on the model times", site, window / 60)
     table = skill.compare_records(model, record.data, site, VARIABLES, spinup=pd.Timedelta(seconds=spinup),
                                   start=start, tolerance=tolerance)
+    table.attrs["buoy_window_s"] = window
     folder = run_dir / "compare" / buoy_folder_name(record.site, buoy_path)
-    skill.write_skill(table, folder)
-    markdown = skill.to_markdown(table)
+    note = (f"Buoy samples averaged over {window / 60:g} min windows centred on the model output times."
+            if window > 0 else "Raw buoy samples (no averaging), model interpolated to their times.")
+    skill.write_skill(table, folder, note)
+    markdown = skill.to_markdown(table) + f"\n{note}\n"
     t_skill = start + np.timedelta64(int(round(spinup * 1e9)), "ns")
     after = model.index >= pd.Timestamp(t_skill)
     hs_after = model["hs"].where(after)

@@ -193,6 +193,48 @@ def colocate(model: pd.Series | pd.DataFrame, obs: pd.Series | pd.DataFrame, met
     return mout, oframe
 
 
+def centred_means(obs: pd.DataFrame, times, window) -> pd.DataFrame:
+    """Buoy samples averaged over windows of length ``window`` centred on ``times``.
+
+    For each time t the mean of the samples in [t - window/2, t + window/2) (directions in
+    column ``dir`` as the direction of the mean unit vector), NaN samples left out; a time
+    with no sample in its window is dropped. This is the usual reduction of a buoy's
+    10-30 min records to a model's hourly output before scoring: the model value is a
+    spectral mean, and a raw sample carries the sampling variability of a 20-30 min record
+    (about 5-10 % in Hs) that no model can follow.
+    """
+    w = pd.Timedelta(window)
+    if not w > pd.Timedelta(0):
+        raise WavechainError(f"centred means: expected a positive window, got {window}")
+    times = pd.DatetimeIndex(times).sort_values()
+    frame = obs.sort_index()
+    ot = pd.DatetimeIndex(frame.index).as_unit("ns").asi8
+    lo = np.searchsorted(ot, (times - w / 2).as_unit("ns").asi8, side="left")
+    hi = np.searchsorted(ot, (times + w / 2).as_unit("ns").asi8, side="left")
+    out = {}
+    for col in frame.columns:
+        values = frame[col].to_numpy(float)
+        if col in CIRCULAR_VARIABLES:
+            r = np.deg2rad(values)
+            s_, c_ = _window_sums(np.sin(r), lo, hi), _window_sums(np.cos(r), lo, hi)
+            mean = np.rad2deg(np.arctan2(s_[0], c_[0])) % 360.0
+            count = s_[1]
+        else:
+            total, count = _window_sums(values, lo, hi)
+            mean = total / np.maximum(count, 1)
+        out[col] = np.where(count > 0, mean, np.nan)
+    means = pd.DataFrame(out, index=times)
+    return means.dropna(how="all")
+
+
+def _window_sums(values: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Sum and count of the finite ``values[lo[k]:hi[k]]`` for every window k."""
+    finite = np.isfinite(values)
+    csum = np.concatenate([[0.0], np.cumsum(np.where(finite, values, 0.0))])
+    ccount = np.concatenate([[0], np.cumsum(finite)])
+    return csum[hi] - csum[lo], ccount[hi] - ccount[lo]
+
+
 def skill_table(pairs) -> pd.DataFrame:
     """Skill table: one row per (site, variable) with columns site, variable, n, bias, rmse,
     si, r, willmott.
@@ -236,9 +278,10 @@ def to_markdown(table: pd.DataFrame, digits: int = 3) -> str:
     return "\n".join(lines) + "\n"
 
 
-def write_skill(table: pd.DataFrame, folder) -> tuple[Path, Path]:
-    """Write ``skill.csv`` and ``skill.md`` in ``folder`` atomically; returns both paths."""
+def write_skill(table: pd.DataFrame, folder, note: str = "") -> tuple[Path, Path]:
+    """Write ``skill.csv`` and ``skill.md`` (the table, then ``note``) in ``folder``
+    atomically; returns both paths."""
     folder = Path(folder)
     csv = write_text(table.to_csv(index=False, float_format="%.6g"), folder / "skill.csv")
-    md = write_text(to_markdown(table), folder / "skill.md")
+    md = write_text(to_markdown(table) + (f"\n{note}\n" if note else ""), folder / "skill.md")
     return csv, md

@@ -142,3 +142,22 @@ def test_compare_refuses_results_of_another_case(run_dir, tmp_path, capsys):
     case.write_text(case.read_text().replace("gamma = 3.3", "gamma = 2.0"))
     assert main(["compare", str(copy), str(DATA / "buoy_mazara.nc")]) == 2
     assert "made by another case than case.toml" in capsys.readouterr().err
+
+
+def test_buoy_is_scored_as_centred_means_with_the_window_stated(run_dir, tmp_path):
+    """Issue 17 item 5: the buoy reduced to means over windows centred on the model output
+    times (default the output interval), or raw samples with --buoy-window 0."""
+    import shutil
+
+    copy = tmp_path / "run"
+    shutil.copytree(run_dir, copy)
+    wide = compare_run(copy, DATA / "buoy_mazara.nc", spinup_s=3600.0, figures=False, buoy_window_s=3600.0)
+    raw = compare_run(copy, DATA / "buoy_mazara.nc", spinup_s=3600.0, figures=False, buoy_window_s=0.0)
+    hs_wide = wide.table.set_index("variable").loc["hs"]
+    hs_raw = raw.table.set_index("variable").loc["hs"]
+    model_times = xr.open_dataset(copy / "points.nc")["time"].values
+    after = model_times[model_times >= np.datetime64("2019-11-12T01:00")]
+    assert hs_wide["n"] == after.size  # one mean per model time
+    assert hs_wide["bias"] != hs_raw["bias"]  # 60 min windows average two 30 min samples
+    assert "60 min windows centred" in wide.markdown and "Raw buoy samples" in raw.markdown
+    assert "Raw buoy samples" in (raw.folder / "skill.md").read_text()

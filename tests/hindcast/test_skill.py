@@ -105,3 +105,23 @@ def test_skill_table_csv_and_markdown(tmp_path):
     text = md.read_text()
     assert text.splitlines()[0] == "| site | variable | n | bias | rmse | si | r | willmott |"
     assert "| MAZARA | hs | 4 | 0.250 | 0.612 | 0.245 |" in text
+
+
+def test_centred_means_by_hand():
+    """Issue 17 item 5: buoy samples every 10 min reduced to hourly means centred on the hours."""
+    t = pd.date_range("2019-11-12T00:00", "2019-11-12T02:50", freq="10min")
+    hs = np.arange(t.size, dtype=float)  # 0, 1, ..., 17
+    direction = np.where(np.arange(t.size) % 2 == 0, 350.0, 10.0)  # mean direction 0 (north)
+    obs = pd.DataFrame({"hs": hs, "dir": direction}, index=t)
+    obs.iloc[7, 0] = np.nan  # 01:10 missing: left out of its window
+    hours = pd.date_range("2019-11-12T01:00", "2019-11-12T04:00", freq="1h")
+    means = skill.centred_means(obs, hours, "1h")
+    # 01:00 takes 00:30 .. 01:20 (samples 3..8 less 7), 02:00 takes 01:30 .. 02:20 (9..14),
+    # 03:00 takes 02:30 .. 02:50 (15..17); 04:00 has no sample and is dropped
+    assert list(means.index) == list(hours[:3])
+    np.testing.assert_allclose(means["hs"], [np.mean([3, 4, 5, 6, 8]), np.mean(range(9, 15)), 16.0])
+    # directions as the mean unit vector: 350/10 pairs give north; 10, 350, 10 give atan(sin 10 / (3 cos 10))
+    third = np.rad2deg(np.arctan2(np.sin(np.deg2rad(10.0)), 3.0 * np.cos(np.deg2rad(10.0))))
+    np.testing.assert_allclose((means["dir"] + 180.0) % 360.0 - 180.0, [0.0, 0.0, third], atol=1e-9)
+    with pytest.raises(WavechainError, match="positive window"):
+        skill.centred_means(obs, hours, "0s")
