@@ -37,6 +37,7 @@ LON_NAMES = ("longitude", "lon", "LON", "COLUMNS")
 #: Largest plausible |value| of each ERA5 variable; beyond it a value is an undeclared fill.
 PLAUSIBLE_MAX = {"u10": 100.0, "v10": 100.0, "msl": 2.0e5, "sst": 350.0,
                  "swh": 40.0, "pp1d": 40.0, "mwp": 40.0, "mwd": 360.0, "depth": 11500.0}
+WIND_SPEED_MAX = 80.0  # m/s, hourly 10 m wind (check_wind_speed)
 UNITS = {"u10": "m s-1", "v10": "m s-1", "msl": "Pa", "sst": "K",
          "swh": "m", "pp1d": "s", "mwp": "s", "mwd": "degree", "depth": "m"}
 
@@ -363,17 +364,37 @@ def check_lower_bound(block: xr.Dataset, name: str, raw_name: str, source: str, 
     values = np.asarray(block[name].values, float)
     with np.errstate(invalid="ignore"):
         bad = (values < minimum) if inclusive else (values <= minimum)
+    relation = ">=" if inclusive else ">"
+    _refuse_where(block, block[name].dims, values, bad, source, f"{raw_name} =", UNITS.get(raw_name, ""),
+                  f"expected {relation} {minimum:g}")
+
+
+def check_wind_speed(block: xr.Dataset, source: str, u=None, v=None, maximum: float = WIND_SPEED_MAX) -> None:
+    """Raise, naming time, place and value, where the 10 m wind speed of ``block`` (u10, v10
+    on time, lat, lon, m/s; or the arrays ``u``, ``v`` on its grid) exceeds ``maximum``:
+    hourly 10 m winds beyond 80 m/s are not met even in the strongest tropical cyclones (their
+    peak 1-min sustained winds are about that), so such a value is a unit or packing error
+    (knots read as m/s make 1.94 times the wind)."""
+    u = np.asarray(block["u10"].values if u is None else u, float)
+    v = np.asarray(block["v10"].values if v is None else v, float)
+    speed = np.hypot(u, v)
+    with np.errstate(invalid="ignore"):
+        bad = speed > maximum
+    _refuse_where(block, block["u10"].dims, speed, bad, source, "10 m wind speed", "m s-1",
+                  f"expected at most {maximum:g} m s-1 (units knots or km/h read as m/s?)")
+
+
+def _refuse_where(block: xr.Dataset, dims, values, bad, source: str, what: str, units: str, expected: str) -> None:
+    """The one error of the range checks: the first bad value with its time and place."""
     if not bad.any():
         return
     k = np.unravel_index(int(np.flatnonzero(bad.ravel())[0]), values.shape)
-    where = dict(zip(block[name].dims, k))
+    where = dict(zip(dims, k))
     time = str(block["time"].values[where["time"]])[:19] if "time" in where else "-"
     lon = float(block["lon"].values[where["lon"]]) if "lon" in where else float("nan")
     lat = float(block["lat"].values[where["lat"]]) if "lat" in where else float("nan")
-    relation = ">=" if inclusive else ">"
-    raise WavechainError(f"{source}: {raw_name} = {values[k]:.6g} {UNITS.get(raw_name, '')} at {time} UTC, lon "
-                         f"{lon:.4f}, lat {lat:.4f} ({int(bad.sum())} value(s) in all); expected {relation} "
-                         f"{minimum:g}: mask or correct them in the file")
+    raise WavechainError(f"{source}: {what} {values[k]:.6g} {units} at {time} UTC, lon {lon:.4f}, lat {lat:.4f} "
+                         f"({int(bad.sum())} value(s) in all); {expected}: mask or correct them in the file")
 
 
 def subset(ds: xr.Dataset, lon, lat, start=None, end=None) -> xr.Dataset:
@@ -444,10 +465,10 @@ def wind_on_grid(wind: xr.Dataset, lon, lat, start, end, convergence_deg=0.0,
     block = subset(wind, lon, lat, start, end)
     i, j, wx, wy = bilinear_weights(block["lon"].values, block["lat"].values,
                                     (np.asarray(lon) + 180.0) % 360.0 - 180.0, lat)
-    out = {}
-    for name in ("u10", "v10"):
-        values = _nan_checked(np.asarray(block[name].values, float), name, source, nan_policy)
-        out[name] = bilinear_apply(values, i, j, wx, wy)
+    checked = {name: _nan_checked(np.asarray(block[name].values, float), name, source, nan_policy)
+               for name in ("u10", "v10")}
+    check_wind_speed(block, source, checked["u10"], checked["v10"])
+    out = {name: bilinear_apply(values, i, j, wx, wy) for name, values in checked.items()}
     ux, uy = rotate_to_grid(out["u10"], out["v10"], convergence_deg, grid_angle_deg)
     dims = ("time", "y", "x")
     attrs = {"units": "m s-1"}

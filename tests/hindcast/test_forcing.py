@@ -430,3 +430,18 @@ def test_emodnet_float32_with_crs_variable_and_fill(tmp_path, names):
     glon, glat = np.meshgrid(np.linspace(11.8, 12.7, 6), np.linspace(36.7, 37.6, 5))
     np.testing.assert_allclose(forcing.depth_on_grid(bathy, glon, glat),
                                50.0 + 20.0 * (glon - 12.0) - 30.0 * (glat - 37.0), rtol=1e-5)
+
+
+def test_wind_beyond_80_m_s_is_refused_with_time_and_place(tmp_path):
+    """Issue 17 item 1: an hourly 10 m wind of 90 m/s is a unit or packing error, not a storm."""
+    lon, lat = np.arange(10.0, 11.01, 0.25), np.arange(37.0, 38.01, 0.25)
+    ds = era5_dataset(lon, lat, np.arange(3))
+    ds["u10"][1, 2, 3] = 72.0
+    ds["v10"][1, 2, 3] = 54.0  # |u| = 90 m/s at 37.5 N, 10.75 E, the second hour
+    path = tmp_path / "gale.nc"
+    ds.to_netcdf(path)
+    wind = forcing.open_era5_wind(path)
+    message = (r"gale\.nc: 10 m wind speed 90 m s-1 at 2020-01-01T01:00:00 UTC, lon 10\.7500, lat 37\.5000 "
+               r"\(1 value\(s\) in all\); expected at most 80")
+    with pytest.raises(WavechainError, match=message):
+        forcing.wind_on_grid(wind, np.array([[10.5]]), np.array([[37.5]]), T0, T0 + np.timedelta64(2, "h"))
