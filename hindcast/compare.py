@@ -29,7 +29,7 @@ import pandas as pd
 import xarray as xr
 
 from hindcast import buoys, skill
-from hindcast.pipeline import OUTPUT_NAMES
+from hindcast.pipeline import OUTPUT_NAMES, case_digest
 from wavebase.config import load_toml
 from wavebase.errors import WavechainError
 from wavebase.files import atomic_path
@@ -106,12 +106,10 @@ def buoy_folder_name(site: str, path) -> str:
 
 def _check_same_case(results: xr.Dataset, case_path: Path) -> None:
     """Refuse results stamped with another case than the run folder's ``case.toml``."""
-    import hashlib
-
     stamp = results.attrs.get("case_sha1")
     if stamp is None:  # written before the stamp existed: nothing to check against
         return
-    if hashlib.sha1(case_path.read_text().encode()).hexdigest() != stamp:
+    if case_digest(case_path.read_text()) != stamp:
         raise WavechainError(f"{case_path.parent}: the results there were made by another case than {case_path.name} "
                              "(a later run into the folder did not finish?); rerun the hindcast into it")
 

@@ -213,10 +213,12 @@ def _points_dataset(setup: Setup, fields: xr.Dataset) -> xr.Dataset:
     return ds
 
 
-def case_digest(case: Case) -> str:
-    """SHA-1 of the resolved case text (``case.toml`` of the run), stamped on every result file
-    as the attribute ``case_sha1`` so that a reader can tell results from another case."""
-    return hashlib.sha1(dump_case(case).encode()).hexdigest()
+def case_digest(case: Case | str) -> str:
+    """SHA-1 of the resolved case text (``case.toml`` of the run; a Case or that text), stamped
+    on every result file as the attribute ``case_sha1`` so that a reader can tell results
+    from another case."""
+    text = case if isinstance(case, str) else dump_case(case)
+    return hashlib.sha1(text.encode()).hexdigest()
 
 
 def _write_outputs(setup: Setup, rec: _Records, run_dir: Path) -> dict:

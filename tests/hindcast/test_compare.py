@@ -161,3 +161,5 @@ def test_buoy_is_scored_as_centred_means_with_the_window_stated(run_dir, tmp_pat
     assert hs_wide["bias"] != hs_raw["bias"]  # 60 min windows average two 30 min samples
     assert "60 min windows centred" in wide.markdown and "Raw buoy samples" in raw.markdown
     assert "Raw buoy samples" in (raw.folder / "skill.md").read_text()
+    with pytest.raises(WavechainError, match="--buoy-window: expected a window >= 0 s"):
+        compare_run(copy, DATA / "buoy_mazara.nc", spinup_s=3600.0, figures=False, buoy_window_s=-60.0)
