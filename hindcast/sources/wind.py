@@ -54,7 +54,8 @@ def friction_velocity(u10: float) -> float:
 
 @numba.njit(parallel=True, cache=True)
 def _wind_kernel(
-    energy, sigma, theta, k, u10, wind_dir, g, density_ratio, coefficient, critical, linear_a, source, diagonal
+    energy, sigma, cos_theta, sin_theta, k, u10, wind_dir, g, density_ratio, coefficient, critical, linear_a,
+    source, diagonal
 ):
     nnode, nfreq, ndir = energy.shape
     for n in numba.prange(nnode):
@@ -62,6 +63,9 @@ def _wind_kernel(
         if ustar <= 0.0:
             continue
         sigma_pm = g / (critical * ustar)
+        # cos(theta - theta_wind) as cos cos + sin sin: two products a bin, not a cosine
+        cos_w = math.cos(wind_dir[n])
+        sin_w = math.sin(wind_dir[n])
         for i in range(nfreq):
             s = sigma[i]
             inv_c = k[n, i] / s
@@ -72,7 +76,7 @@ def _wind_kernel(
             else:
                 a0 = 0.0
             for j in range(ndir):
-                cosdif = math.cos(theta[j] - wind_dir[n])
+                cosdif = cos_theta[j] * cos_w + sin_theta[j] * sin_w
                 b = coefficient * density_ratio * (critical * ustar * inv_c * cosdif - 1.0) * s
                 if b > 0.0:
                     source[n, i, j] += b * energy[n, i, j]
@@ -119,7 +123,8 @@ class Komen1984(SourceTermBase):
         if np.any(~(state.u10 >= 0.0)):
             raise ValueError("state.u10: expected wind speeds >= 0 (m/s)")
         _wind_kernel(
-            energy, state.sigma, state.theta, state.k, state.u10, state.wind_dir, float(state.g),
+            energy, state.sigma, np.cos(state.theta), np.sin(state.theta), state.k, state.u10, state.wind_dir,
+            float(state.g),
             float(state.rho_air / state.rho_water), float(self.coefficient), float(self.critical),
             float(self.linear_coefficient) if self.linear_growth else 0.0, source, diagonal,
         )

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from flume import parametric as pm
@@ -167,6 +167,8 @@ def test_depth_limited_height_near_swan():
     method=st.sampled_from(["spm", "cem"]),
     factor=st.floats(1.01, 3.0),
 )
+# found by hypothesis: a duration just above the time to Hm0's cap, where Tp still grows
+@example(u10=6.0, fetch=181468.0, duration=64854.0, depth=None, method="cem", factor=1.25)
 def test_more_wind_fetch_time_or_depth_never_gives_smaller_waves(u10, fetch, duration, depth, method, factor):
     base = pm.parametric_hindcast(u10, fetch, duration, depth, method)
     assert base.hs > 0 and base.tp > 0
