@@ -183,7 +183,8 @@ def spm_shallow(u_a, fetch, depth, g: float = G):
 
 def cem_deep(u_star, fetch, g: float = G):
     """Deep-water fetch-limited Hm0 and Tp of the CEM (eq. II-2-36, capped by the fully
-    developed eq. II-2-37) and the duration needed to reach them (inverse of eq. II-2-38).
+    developed eq. II-2-37) and the duration needed to reach them (inverse of eq. II-2-38),
+    both of them: up to the fetch where the later of the two caps, Tp's, is reached.
 
     Parameters
     ----------
@@ -201,7 +202,9 @@ def cem_deep(u_star, fetch, g: float = G):
     x = g * fetch / u_star**2
     h = np.minimum(CEM_H_FETCH * np.sqrt(x), CEM_H_FULL)
     t = np.minimum(CEM_T_FETCH * np.cbrt(x), CEM_T_FULL)
-    x_full = (CEM_H_FULL / CEM_H_FETCH) ** 2
+    # growth stops where both caps hold: Hm0's at X = 2.6e7, Tp's only at 5.0e7; timing it
+    # by Hm0's alone made Tp jump down as a duration fell below it (more wind, lower Tp)
+    x_full = max((CEM_H_FULL / CEM_H_FETCH) ** 2, (CEM_T_FULL / CEM_T_FETCH) ** 3)
     t_min = (np.minimum(x, x_full) / CEM_DURATION) ** (2.0 / 3.0)
     return h * u_star**2 / g, t * u_star / g, t_min * u_star / g
 
