@@ -11,6 +11,7 @@ Usage::
 
     NUMBA_NUM_THREADS=2 python benchmarks/hindcast_throughput.py --hours 24
     python benchmarks/hindcast_throughput.py --hours 2 --half-dt
+    PYTHONPATH=/path/to/old/tree python benchmarks/hindcast_throughput.py --refraction default
 """
 
 from __future__ import annotations
@@ -37,14 +38,16 @@ def build(hours: float):
     return Model(grid, spectral, physics=SourceTerms.swan_gen3_komen(), wind=wind)
 
 
-def run(hours: float, dt: float, show_progress: bool = True):
+def run(hours: float, dt: float, show_progress: bool = True, refraction: str = "coupled"):
     from hindcast.model import Simulation
     from hindcast.parameters import integral_parameters
 
     model = build(hours)
-    sim = Simulation(model, dt, start="2026-01-01")
+    # older commits (A/B through PYTHONPATH) had no choice: they ran the fractional step
+    kwargs = {} if refraction == "default" else {"coupled": refraction == "coupled"}
+    sim = Simulation(model, dt, start="2026-01-01", **kwargs)
     sim.step()  # compile the kernels outside the timing
-    sim = Simulation(model, dt, start="2026-01-01")
+    sim = Simulation(model, dt, start="2026-01-01", **kwargs)
     t0 = time.perf_counter()
     sim.run(hours * 3600.0, show_progress=show_progress)
     wall = time.perf_counter() - t0
@@ -58,22 +61,25 @@ def main(argv=None):
     parser.add_argument("--hours", type=float, default=24.0, help="simulated duration (h), default 24")
     parser.add_argument("--dt", type=float, default=600.0, help="time step (s), default 600 (SWAN's 10 min)")
     parser.add_argument("--half-dt", action="store_true", help="also run at dt/2 and compare Hs (%%)")
+    parser.add_argument("--refraction", choices=("coupled", "fractional", "default"), default="coupled",
+                        help="refraction inside the sweeps (SWAN's, the default), as a fractional step, or "
+                             "whatever the code under test does by default (for older commits)")
     args = parser.parse_args(argv)
     import numba
 
-    model, wall, nsteps, hs = run(args.hours, args.dt)
+    model, wall, nsteps, hs = run(args.hours, args.dt, refraction=args.refraction)
     nbins = model.spectral.nfreq * model.spectral.ndir
     updates = model.grid.nnode * nbins * nsteps
     print(f"machine: {os.cpu_count()} cores, numba threads {numba.get_num_threads()}")
     print(f"case: {model.grid.nx} x {model.grid.ny} nodes, {model.spectral.ndir} x {model.spectral.nfreq} bins, "
-          f"{args.hours:g} h at dt = {args.dt:g} s ({nsteps} steps)")
+          f"{args.hours:g} h at dt = {args.dt:g} s ({nsteps} steps), refraction {args.refraction}")
     print(f"wall: {wall:.1f} s  ({wall / nsteps:.3f} s per step)")
     print(f"throughput: {updates / wall:.3e} node*bin*step updates per second")
     print(f"SWAN 41.51 reference: 530 s for 24 h (3.7 s per 10-min step); scaled to this run "
           f"{530.0 * args.hours / 24.0 * 600.0 / args.dt:.0f} s")
     print(f"hs: mean {np.mean(hs):.3f} m, max {np.max(hs):.3f} m")
     if args.half_dt:
-        _, wall2, _, hs2 = run(args.hours, args.dt / 2)
+        _, wall2, _, hs2 = run(args.hours, args.dt / 2, refraction=args.refraction)
         diff = np.max(np.abs(hs - hs2) / np.maximum(hs2, 1e-6))
         print(f"dt/2 run: {wall2:.1f} s; largest relative Hs difference {100 * diff:.2f} %")
 

@@ -20,9 +20,15 @@ a node on, "" = grid anchored at the region centre), depth ("sample"|"mean"), mi
 ``[spectral]`` fmin, fmax (Hz), nfreq, ndir. ``[period]`` start, end, timestep (s), spinup
 (s), output_interval (s), restart_interval (s; default 6 h). ``[boundary]`` source ("parametric": JONSWAP
 from ERA5 wave parameters | "spectra": point spectra read by wavespectra ``read_<reader>`` |
-"none"), reader, gamma, dspr (deg), land_fill ("nearest"), sides. ``[physics]`` the SWAN
-GEN3 KOMEN set (names from :data:`hindcast.sources.REGISTRY`, or "none"). ``[numerics]``
-max_cfl. ``[[output.points]]`` name, lon, lat.
+"none"), reader, gamma, dspr (deg), land_fill ("nearest"), sides. ``[physics]`` the source
+terms (names from :data:`hindcast.sources.REGISTRY`, or "none"): SWAN 41.51's GEN3 KOMEN set,
+with two defaults that are not SWAN's: ``linear_growth = true`` (SWAN adds the Cavaleri &
+Malanotte-Rizzoli term only with ``GEN3 ... AGROW``) and ``rho_air = 1.225`` kg/m3 (the ISA
+sea-level value; SWAN uses 1.28); ``rho_water`` 1025 kg/m3 as SWAN. SWAN's exact set is
+``linear_growth = false``, ``rho_air = 1.28``. ``[numerics]``
+max_cfl, refraction ("coupled": solved inside the implicit sweeps, SWAN's scheme, the default |
+"fractional": a separate step before them, exactly conservative each step).
+``[[output.points]]`` name, lon, lat.
 """
 
 from __future__ import annotations
@@ -216,6 +222,8 @@ class PhysicsConfig:
     triads: bool = False
     refraction: bool = True
     initial: str = "default"
+    rho_air: float = 1.225
+    rho_water: float = 1025.0
 
     def __post_init__(self):
         for slot in ("wind", "whitecapping", "quadruplets", "breaking", "friction"):
@@ -227,6 +235,13 @@ class PhysicsConfig:
                               f"JONSWAP) or 'zero', got {self.initial!r}")
         positive("[physics] breaking_gamma", self.breaking_gamma, "-")
         positive("[physics] friction_cb", self.friction_cb, "m2 s-3")
+        # air 0.5-2 and water 900-1100 kg/m3 cover every sea and climate; outside is a unit slip
+        if not (isinstance(self.rho_air, (int, float)) and 0.5 <= self.rho_air <= 2.0):
+            raise ConfigError(f"[physics] rho_air: expected an air density in kg/m3 between 0.5 and 2 "
+                              f"(SWAN 1.28, ISA sea level 1.225), got {self.rho_air!r}")
+        if not (isinstance(self.rho_water, (int, float)) and 900.0 <= self.rho_water <= 1100.0):
+            raise ConfigError(f"[physics] rho_water: expected a water density in kg/m3 between 900 and 1100 "
+                              f"(SWAN 1025), got {self.rho_water!r}")
 
     def source_terms(self):
         """The :class:`hindcast.sources.SourceTerms` of these switches (None if all off)."""
@@ -254,12 +269,18 @@ class PhysicsConfig:
         return SourceTerms(**kw)
 
 
+#: ``[numerics] refraction`` choices (see :class:`hindcast.model.Simulation`'s ``coupled``).
+REFRACTION_SCHEMES = ("coupled", "fractional")
+
+
 @dataclass(frozen=True)
 class NumericsConfig:
     max_cfl: float = 20.0
+    refraction: str = "coupled"
 
     def __post_init__(self):
         positive("[numerics] max_cfl", self.max_cfl, "-")
+        choice("[numerics] refraction", self.refraction, REFRACTION_SCHEMES)
 
 
 @dataclass(frozen=True)

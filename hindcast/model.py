@@ -9,13 +9,20 @@ spectrum at every node, the time) and advances it::
     sim = Simulation(model, dt=600.0, start="2026-01-01", initial="default")
     out = sim.run(duration=86400.0, output_every=3600.0, points=[(x, y)])
 
-One step of ``dt`` (see :mod:`hindcast.propagation` for the scheme): refraction in theta,
-then (with breaking on) SWAN's cap of E_tot, the sources ``S, D`` at the current spectrum,
-then the implicit x-y sweeps with the sources (``D-`` implicit, SWAN's linearisation), then
-the action limiter of the physics on the step's change. The sources sit inside the implicit
+One step of ``dt`` (see :mod:`hindcast.propagation` for the scheme): (with breaking on)
+SWAN's cap of E_tot, the sources ``S, D`` at the current spectrum, then the implicit x-y
+sweeps with the sources (``D-`` implicit, SWAN's linearisation) and refraction solved inside
+each sweep (SWAN's scheme, :func:`~hindcast.propagation.sweep_coupled`), then the action
+limiter of the physics on the step's change. The sources sit inside the implicit
 x-y solve rather than in a fractional step after it: split, the steady state would satisfy
 ``div(cg E) = S / (1 - dt D-)`` instead of ``div(cg E) = S`` -- a large bias at dt = 30 min
 where whitecapping makes ``dt D-`` of order -10 -- while coupled, the fixed point is SWAN's.
+Refraction as a separate fractional step before the sweeps (``coupled=False``, exactly
+conservative each step) is kept as an option; the limiter then still measures the change
+from the start of the step. Measured against the state after that fractional step instead,
+as before 2026-12-17, the limiter let refraction turn energy shoreward unlimited while it
+limited its way out: Hs rose to 1.6 times the offshore value in a band at 12-20 m depth of a
+1:250 beach under an oblique wind (``tests/hindcast/test_coastal_pileup.py``).
 A non-finite value stops the run with :class:`~wavebase.errors.NumericalBlowUp` naming node,
 frequency, direction and time. Restart files (npz, written atomically) hold the spectrum, the
 step count and the time, so stop + resume repeats an uninterrupted run bit for bit.
@@ -39,7 +46,7 @@ import numpy as np
 
 from hindcast.grid import Grid
 from hindcast.parameters import integral_parameters
-from hindcast.propagation import Propagator, prepare_rhs, step_theta, sweep_coupled, sweep_geographic
+from hindcast.propagation import Propagator, prepare_rhs, step_theta, sweep_coupled, sweep_geographic, turning_faces
 from hindcast.spectral import DEPTH_MIN, SpectralGrid, jonswap_spectra, kinematics, nautical_to_cartesian
 from wavebase.errors import ConfigError, LimitExceeded, NumericalBlowUp
 from wavebase.progress import progress
@@ -371,6 +378,8 @@ class Model:
         self.refraction_active = (self.wet & ((self.ddx != 0) | (self.ddy != 0))
                                   & np.any(self.turn_rate > 0, axis=1))
         self.current_gradients = np.zeros((d.size, 4))
+        self.turn_faces, self.turn_largest = turning_faces(self.propagator.theta_face, self.ddx, self.ddy,
+                                                           self.current_gradients)
 
     def source_state(self, t, start=None):
         """The :class:`hindcast.sources.state.SourceState` at ``t`` seconds from the start."""
@@ -415,9 +424,10 @@ class Simulation:
     nan_check : bool
         Check every step for non-finite values (default on).
     coupled : bool
-        Refraction solved inside the x-y sweeps (SWAN's way) rather than as a fractional
-        step; default False for time stepping (exact conservation each step); stationary
-        iterations always couple.
+        Refraction solved inside the x-y sweeps (default; SWAN's way: the limiter sees the
+        whole change of a step and the steady state is exact) rather than as a fractional
+        step before them (``False``: exact conservation each step); stationary iterations
+        always couple.
 
     Raises
     ------
@@ -428,7 +438,7 @@ class Simulation:
     """
 
     def __init__(self, model: Model, dt: float, start="2000-01-01T00:00", initial="default",
-                 nan_check: bool = True, coupled: bool = False):
+                 nan_check: bool = True, coupled: bool = True):
         if not (np.isfinite(dt) and dt > 0):
             raise ConfigError(f"dt: expected a positive time step (s), got {dt}")
         self.model, self.dt = model, float(dt)
@@ -460,6 +470,7 @@ class Simulation:
         e[~model.wet] = 0.0
         self.energy = np.ascontiguousarray(e)
         self._old = np.empty_like(self.energy)
+        self._start = None  # the start of a step, for the limiter after a fractional refraction step
         self._source = np.zeros_like(self.energy)
         self._diag = np.zeros_like(self.energy)
 
@@ -487,42 +498,50 @@ class Simulation:
         e[~m.wet] = 0.0
         coupled = self.coupled if coupled is None else coupled
         refract = m.refraction and bool(np.any(m.refraction_active))
-        if refract and not coupled:
-            step_theta(e, m.turn_rate, m.propagator.theta_face, m.ddx, m.ddy, m.current_gradients,
-                       inv_dt, m.spectral.dtheta, m.spectral.full_circle, m.refraction_active)
-        np.copyto(self._old, e)
+        limit = m.physics is not None and hasattr(m.physics, "limit")
         state = None
         if m.physics is not None:
             state = m.source_state(self.elapsed, self.start)
             breaking = getattr(m.physics, "breaking", None)
             if breaking is not None and hasattr(breaking, "cap_energy"):
-                breaking.cap_energy(self._old, state)  # SWAN SINTGRL, before the sources
-            self._source.fill(0.0)
-            self._diag.fill(0.0)
+                breaking.cap_energy(e, state)  # SWAN SINTGRL: the spectrum itself, before the sources
+        reference = self._old
+        if refract and not coupled:
+            if limit:
+                # SWAN's limiter bounds the change over the whole step, refraction included
+                if self._start is None:
+                    self._start = np.empty_like(e)
+                np.copyto(self._start, e)
+                reference = self._start
+            step_theta(e, m.turn_rate, m.propagator.theta_face, m.ddx, m.ddy, m.current_gradients,
+                       inv_dt, m.spectral.dtheta, m.spectral.full_circle, m.refraction_active)
+        np.copyto(self._old, e)
+        self._source.fill(0.0)
+        self._diag.fill(0.0)
+        if m.physics is not None:
             m.physics.accumulate(self._old, state, self._source, self._diag)
-        else:
-            # the arrays hold the previous step's right-hand side
-            self._source.fill(0.0)
-            self._diag.fill(0.0)
         pr = m.propagator
         # implicit in time: the boundary value at the end of the step
         m.set_boundary(self.elapsed + (dt if advance else 0.0), self.start)
+        prepare_rhs(self._old, self._source, self._diag, pr.area, inv_dt)
         if refract and coupled:
-            sweep_coupled(e, self._old, self._source, self._diag, m.cg, pr.area, pr.proj, pr.nbr,
-                          pr.sweep, pr.held, pr.held_value, pr.order_i, pr.order_j, inv_dt,
-                          m.grid.nx, m.grid.ny, m.turn_rate, pr.theta_face, m.ddx, m.ddy,
-                          m.current_gradients, m.spectral.dtheta, m.spectral.full_circle)
+            sweep_coupled(e, self._source, self._diag, m.cg, pr.area, pr.proj, pr.nbr, pr.sweep, pr.held,
+                          pr.held_value, pr.order_i, pr.order_j, m.grid.nx, m.grid.ny, numba.get_num_threads(),
+                          m.turn_rate, m.turn_faces, m.turn_largest, inv_dt, m.spectral.dtheta,
+                          m.spectral.full_circle)
         else:
-            prepare_rhs(self._old, self._source, self._diag, pr.area, inv_dt)
             sweep_geographic(e, self._source, self._diag, m.cg, pr.area, pr.proj, pr.nbr,
                              pr.sweep, pr.held, pr.held_value, pr.order_i, pr.order_j,
                              m.grid.nx, m.grid.ny, numba.get_num_threads())
-        if m.physics is not None and hasattr(m.physics, "limit"):
-            # SWAN's limiter acts on the change over the step
-            np.subtract(e, self._old, out=self._source)
-            m.physics.limit(self._source, state)
-            # no clipping at 0 needed: the limited change lies between 0 - E_old and dE
-            np.add(self._old, self._source, out=e)
+        if limit:
+            # SWAN's limiter acts on the change over the step; no clipping at 0 needed after
+            # it: the limited change lies between 0 - E_old and dE
+            if hasattr(m.physics, "limit_step"):
+                m.physics.limit_step(e, reference, state)
+            else:
+                np.subtract(e, reference, out=self._source)
+                m.physics.limit(self._source, state)
+                np.add(reference, self._source, out=e)
         if self.nan_check:
             self._check_finite(dt if advance else 0.0)
         if advance:
@@ -650,9 +669,11 @@ class Simulation:
         return write_restart(self, path)
 
     @classmethod
-    def from_restart(cls, model: Model, path: str | os.PathLike, nan_check: bool = True) -> "Simulation":
-        """Resume a simulation of ``model`` from a restart file; raises ConfigError when the
-        file does not match the model's grid or spectral grid."""
+    def from_restart(cls, model: Model, path: str | os.PathLike, nan_check: bool = True,
+                     coupled: bool = True) -> "Simulation":
+        """Resume a simulation of ``model`` from a restart file (``coupled`` as in the
+        constructor); raises ConfigError when the file does not match the model's grid or
+        spectral grid."""
         from hindcast.output import read_restart
 
         data = read_restart(path)
@@ -666,7 +687,8 @@ class Simulation:
             raise ConfigError(f"{path}: restart spectra hold non-finite values")
         # The state is taken as saved, bit for bit: the solver's round-off can leave
         # values of order -1e-19 that the >= 0 check of a user-given initial sea refuses.
-        sim = cls(model, float(data["dt"]), start=data["start"], initial="zero", nan_check=nan_check)
+        sim = cls(model, float(data["dt"]), start=data["start"], initial="zero", nan_check=nan_check,
+                  coupled=coupled)
         sim.energy[...] = energy
         sim.step_count = int(data["step"])
         return sim

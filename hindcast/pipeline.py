@@ -131,7 +131,8 @@ def build(case: Case) -> Setup:
         boundary = file_boundary(grid, spectral, points, per.t0, t_end, case.boundary.sides)
     model = Model(grid, spectral, physics=case.physics.source_terms(), wind=wind,
                   boundary=None if boundary is None else boundary.series,
-                  refraction=case.physics.refraction, max_cfl=case.numerics.max_cfl)
+                  refraction=case.physics.refraction, max_cfl=case.numerics.max_cfl,
+                  rho_air=case.physics.rho_air, rho_water=case.physics.rho_water)
     cfl = model.propagator.courant_max(model.cg, per.timestep)
     if cfl > case.numerics.max_cfl:
         raise LimitExceeded(
@@ -295,6 +296,7 @@ def run_case(case: Case, run_dir, resume: bool = False, stop_after: int | None =
     setup = build(case) if setup is None else setup
     model, per = setup.model, case.period
     sites = setup.site_nodes
+    coupled = case.numerics.refraction == "coupled"
     if resume:
         if not hot.is_file() or not rec_path.is_file():
             raise ConfigError(f"{run_dir}: no hot start ({OUTPUT_NAMES['hotstart']}) to resume from; "
@@ -302,13 +304,13 @@ def run_case(case: Case, run_dir, resume: bool = False, stop_after: int | None =
         if not case_path.is_file() or case_path.read_text() != case_text:
             raise ConfigError(f"{case_path}: the run was made with a different case; resume only with the same "
                               "case file and options (or start a new run folder)")
-        sim = Simulation.from_restart(model, hot)
+        sim = Simulation.from_restart(model, hot, coupled=coupled)
         if abs(sim.dt - per.timestep) > 1e-9 or sim.start != per.t0:
             raise ConfigError(f"{hot}: hot start does not match [period] start/timestep of the case")
         rec = _Records.load(rec_path, sim.time, len(sites))
         log.info("resuming at step %d of %d (%s)", sim.step_count, per.nsteps, str(sim.time)[:19])
     else:
-        sim = Simulation(model, per.timestep, start=per.t0, initial=case.physics.initial)
+        sim = Simulation(model, per.timestep, start=per.t0, initial=case.physics.initial, coupled=coupled)
         rec = _Records(len(sites))
         rec.add(sim, sites)
         _remove_earlier_run(run_dir)

@@ -3,16 +3,21 @@
 Scheme
 ------
 Implicit, first-order upwind in space and time (SWAN's BSBT, Rogers et al. 2002), written
-in finite-volume form on the dual cells of :class:`hindcast.grid.Grid`, with the spectral
-dimensions handled as fractional steps::
+in finite-volume form on the dual cells of :class:`hindcast.grid.Grid`::
 
-    1. theta (refraction) and sigma (frequency shift): implicit upwind, per node (theta
-       explicit where its Courant number is at most 1/2, the cheaper update with the same
-       first-order accuracy, positive and conservative there);
-    2. x-y with the source terms: for each bin
-       A (E_P - E_P^n)/dt + sum_faces F_f = A (S - D- E^n) + A D- E_P,
-       F_f = (L n_f . e_theta) (cg E)_upwind,    D- = min(D, 0),
-       solved by four Gauss-Seidel sweeps (i up/down x j up/down, Booij et al. 1999 sec. 3).
+    for each bin  A (E_P - E_P^n)/dt + sum_faces F_f + (theta fluxes) = A (S - D- E^n) + A D- E_P,
+    F_f = (L n_f . e_theta) (cg E)_upwind,    D- = min(D, 0),
+
+solved by four Gauss-Seidel sweeps (i up/down x j up/down, Booij et al. 1999 sec. 3). By
+default (:func:`sweep_coupled`, SWAN's scheme) refraction is solved inside each sweep: at a
+node, the bins of the sweep (an arc of directions) are solved together with the first-order
+upwind theta fluxes between them (a tridiagonal system), so the steady state is the exact
+solution of the discrete steady equation and the action limiter sees the whole change of a
+step. As an option (:func:`step_theta` then :func:`sweep_geographic`) refraction is a
+fractional step before the sweeps: implicit upwind per node (explicit where its Courant
+number is at most 1/2), exactly conservative every step, with an O(dt) bias of the steady
+state. (:func:`step_sigma`, the frequency shift of currents and changing depths, is such a
+step too; the time stepper does not call it: the hindcast has no currents.)
 
 A bin of a node is solved in the one sweep whose ordering visits its upwind neighbours
 first (the sign of ``n . e_theta`` on the node's i and j faces), so on a grid whose face
@@ -20,10 +25,7 @@ normals vary smoothly each sweep is an exact, direct solve of the implicit upwin
 fluxes are shared by the two cells of a face and total action changes only by the flux
 through open boundaries, to round-off (tested to 1e-6 relative with closed boundaries).
 Where a warped grid or periodic wrap makes the ordering inconsistent, the neighbour's
-previous value is used (Gauss-Seidel). Stationary runs use :func:`sweep_coupled` instead of
-step 1 for theta: refraction is solved inside each sweep with the bins of that sweep
-(tridiagonal in theta), which makes the converged state the exact steady solution
-(a fractional step would bias it by O(dt)).
+previous value is used (Gauss-Seidel); so are theta neighbours that belong to another sweep.
 
 Order and stability: first order in x, y, theta, sigma and t. The scheme is unconditionally
 stable and monotone (its matrix is an M-matrix: positive diagonal, non-positive
@@ -48,7 +50,7 @@ import numba
 import numpy as np
 from numba import prange
 
-__all__ = ["Propagator", "sweep_geographic", "sweep_coupled", "step_theta", "step_sigma"]
+__all__ = ["Propagator", "sweep_geographic", "sweep_coupled", "turning_faces", "step_theta", "step_sigma"]
 
 EDGE = -1  # no neighbour: open grid edge
 SKIP_TURN = 1e-6  # refraction skipped where c_theta dt / dtheta is below this (deep water)
@@ -142,78 +144,104 @@ def _sweep_chunk(energy, rhs, lhs, cg, area, proj, nbr, sweep, held,
                     n += 1
             if n == 0:
                 continue
-            nb0 = nbr[p, 0]
-            nb1 = nbr[p, 1]
-            nb2 = nbr[p, 2]
-            nb3 = nbr[p, 3]
             for f in range(f0, f1):
                 cgp = cg[p, f]
-                if cgp <= 0.0:
-                    continue
-                for m in range(n):
-                    d = dirs[m]
-                    h = held[p, d]
-                    if h >= 0:
-                        energy[p, f, d] = held_value[h, f, d]
-                        continue
-                    num = rhs[p, f, d]
-                    den = lhs[p, f, d]
-                    q = proj[p, 0, d]
-                    if nb0 != SELF:
-                        if q > 0.0:
-                            den += q * cgp
-                        elif nb0 >= 0:
-                            num -= q * cg[nb0, f] * energy[nb0, f, d]
-                    q = proj[p, 1, d]
-                    if nb1 != SELF:
-                        if q > 0.0:
-                            den += q * cgp
-                        elif nb1 >= 0:
-                            num -= q * cg[nb1, f] * energy[nb1, f, d]
-                    q = proj[p, 2, d]
-                    if nb2 != SELF:
-                        if q > 0.0:
-                            den += q * cgp
-                        elif nb2 >= 0:
-                            num -= q * cg[nb2, f] * energy[nb2, f, d]
-                    q = proj[p, 3, d]
-                    if nb3 != SELF:
-                        if q > 0.0:
-                            den += q * cgp
-                        elif nb3 >= 0:
-                            num -= q * cg[nb3, f] * energy[nb3, f, d]
-                    if den > 0.0:
-                        energy[p, f, d] = num / den
-                    else:
-                        energy[p, f, d] = 0.0
+                if cgp > 0.0:
+                    _upwind_bins(energy, rhs, lhs, cg, proj, nbr, held, held_value, p, f, cgp, dirs, n)
+
+
+def turning_faces(theta_face, ddx, ddy, cur):
+    """Per-node factors of the turning rate on the theta faces, and their largest magnitudes.
+
+    ``c_theta(p, f, q) = rate[p, f] * faces[p, 0, q] + faces[p, 1, q]`` with
+    ``faces[p, 0, q] = sin t_q dd/dx - cos t_q dd/dy`` (depth refraction) and
+    ``faces[p, 1, q] = sin t_q cos t_q dUx/dx - cos^2 t_q dUx/dy + sin^2 t_q dUy/dx
+    - sin t_q cos t_q dUy/dy`` (current refraction), the same expressions as
+    :func:`step_theta`'s (SWAN technical documentation eq. 2.17, Cartesian form).
+
+    Returns
+    -------
+    faces : float64[nnode, 2, ndir + 1]
+    largest : float64[nnode, 2]
+        ``max_q |faces[p, 0, q]|`` and ``max_q |faces[p, 1, q]|``: with ``rate[p, f]`` they
+        bound the turning of a node and frequency, to skip the refraction where it is nil.
+    """
+    sn = np.sin(theta_face)[None, :]
+    cs = np.cos(theta_face)[None, :]
+    ddx = np.asarray(ddx, float)[:, None]
+    ddy = np.asarray(ddy, float)[:, None]
+    cur = np.asarray(cur, float)
+    faces = np.empty((ddx.shape[0], 2, theta_face.size))
+    faces[:, 0] = sn * ddx - cs * ddy
+    faces[:, 1] = (sn * cs * cur[:, 0:1] - cs * cs * cur[:, 1:2] + sn * sn * cur[:, 2:3]
+                   - sn * cs * cur[:, 3:4])
+    return np.ascontiguousarray(faces), np.ascontiguousarray(np.abs(faces).max(axis=2))
 
 
 @numba.njit(cache=True, parallel=True)
-def sweep_coupled(energy, energy_old, source, diagonal, cg, area, proj, nbr, sweep, held,
-                  held_value, order_i, order_j, inv_dt, nx, ny, rate, theta_face, ddx, ddy, cur,
-                  dtheta, circle):
+def sweep_coupled(energy, rhs, lhs, cg, area, proj, nbr, sweep, held, held_value, order_i, order_j,
+                  nx, ny, nchunk, rate, faces, largest, inv_dt, dtheta, circle):
     """Four-sweep solve with refraction implicit inside each sweep (SWAN's scheme).
 
-    As :func:`sweep_geographic`, but at each node the bins of the sweep (an arc of
+    As :func:`sweep_geographic` (same ``rhs``, ``lhs`` from :func:`prepare_rhs`, same
+    frequency chunks per thread), but at each node the bins of the sweep (an arc of
     directions) are solved together with the theta fluxes between them (first-order upwind,
-    tridiagonal); theta fluxes to bins of other sweeps use their latest values
-    (Gauss-Seidel). At a fixed point the theta fluxes agree on both sides, so the steady state
-    is the exact solution of the discrete steady equation, refraction included. Extra
-    parameters as in :func:`step_theta`.
+    tridiagonal, cyclic on a full circle whose bins all fall in one sweep); theta fluxes to
+    bins of other sweeps use their latest values (Gauss-Seidel). At a fixed point the theta
+    fluxes agree on both sides, so the steady state is the exact solution of the discrete
+    steady equation, refraction included, and in time stepping the action limiter sees the
+    whole change of the step, refraction included, as in SWAN (Booij et al. 1999, sec. 3;
+    SWAN technical documentation sec. 3.5). ``rate`` is ``(dsigma/dd) / k``
+    [nnode, nfreq]; ``faces``, ``largest`` from :func:`turning_faces`. A node and frequency
+    turning by less than ``SKIP_TURN`` of a bin per step takes the plain upwind update.
     """
     nnode, nf, nd = energy.shape
+    nchunk = min(nf, max(1, nchunk))
     for s in range(4):
-        for f in prange(nf):
-            _coupled_frequency(energy, energy_old, source, diagonal, cg, area, proj, nbr, sweep, held,
-                               held_value, order_i, order_j, inv_dt, nx, ny, rate, theta_face, ddx,
-                               ddy, cur, dtheta, circle, s, f)
+        for chunk in prange(nchunk):
+            f0 = (chunk * nf) // nchunk
+            f1 = ((chunk + 1) * nf) // nchunk
+            _coupled_chunk(energy, rhs, lhs, cg, area, proj, nbr, sweep, held, held_value, order_i,
+                           order_j, nx, ny, rate, faces, largest, inv_dt, dtheta, circle, s, f0, f1)
+
+
+@numba.njit(cache=True, inline="always")
+def _upwind_terms(energy, cg, proj, nbr, p, f, d, cgp):
+    """(inflow, outflow coefficient) of bin (p, f, d) across its four faces: the upwind
+    balance is ``rhs + inflow = (lhs + outflow) E``."""
+    inflow = 0.0
+    outflow = 0.0
+    for face in range(4):
+        nb = nbr[p, face]
+        if nb == SELF:
+            continue
+        q = proj[p, face, d]
+        if q > 0.0:
+            outflow += q * cgp
+        elif nb >= 0:
+            inflow -= q * cg[nb, f] * energy[nb, f, d]
+    return inflow, outflow
+
+
+@numba.njit(cache=True, inline="always")
+def _upwind_bins(energy, rhs, lhs, cg, proj, nbr, held, held_value, p, f, cgp, dirs, n):
+    """The plain implicit upwind update of bins ``dirs[:n]`` of node p, frequency f (held
+    bins take their boundary value)."""
+    for m in range(n):
+        d = dirs[m]
+        h = held[p, d]
+        if h >= 0:
+            energy[p, f, d] = held_value[h, f, d]
+            continue
+        inflow, outflow = _upwind_terms(energy, cg, proj, nbr, p, f, d, cgp)
+        den = lhs[p, f, d] + outflow
+        energy[p, f, d] = (rhs[p, f, d] + inflow) / den if den > 0.0 else 0.0
 
 
 @numba.njit(cache=True)
-def _coupled_frequency(energy, energy_old, source, diagonal, cg, area, proj, nbr, sweep, held,
-                       held_value, order_i, order_j, inv_dt, nx, ny, rate, theta_face, ddx, ddy,
-                       cur, dtheta, circle, s, f):
-    """One sweep ``s`` of :func:`sweep_coupled` for frequency index ``f``."""
+def _coupled_chunk(energy, rhs, lhs, cg, area, proj, nbr, sweep, held, held_value, order_i, order_j,
+                   nx, ny, rate, faces, largest, inv_dt, dtheta, circle, s, f0, f1):
+    """Sweep ``s`` of :func:`sweep_coupled` over the frequencies ``f0 <= f < f1``."""
     nd = energy.shape[2]
     si = s % 2
     sj = s // 2
@@ -227,17 +255,20 @@ def _coupled_frequency(energy, energy_old, source, diagonal, cg, area, proj, nbr
     z = np.empty(nd)
     cth = np.empty(nd + 1)
     idx = np.empty(nd, dtype=np.int64)
+    ends = np.empty(nd, dtype=np.int64)
+    skip = SKIP_TURN * dtheta * inv_dt
     for jj in range(ny):
         j = order_j[sj, jj]
         for ii in range(nx):
             i = order_i[si, ii]
             p = j * nx + i
-            if area[p] <= 0.0 or cg[p, f] <= 0.0:
-                continue
             ar = area[p]
-            # arc of bins in this sweep: start where the previous bin is not in it
-            count = 0
+            if ar <= 0.0:
+                continue
+            # the bins of this sweep in scan order, cut into arcs (contiguous in theta),
+            # scanning from a bin whose predecessor is not in the sweep
             start = -1
+            count = 0
             for d in range(nd):
                 if sweep[p, d] == s:
                     count += 1
@@ -249,42 +280,111 @@ def _coupled_frequency(energy, energy_old, source, diagonal, cg, area, proj, nbr
             if start < 0:
                 start = 0
             full = count == nd and circle
-            for q in range(nd + 1):
-                t = theta_face[q]
-                sn = np.sin(t)
-                cs = np.cos(t)
-                cth[q] = rate[p, f] * (sn * ddx[p] - cs * ddy[p]) + (
-                    sn * cs * cur[p, 0] - cs * cs * cur[p, 1] + sn * sn * cur[p, 2] - sn * cs * cur[p, 3])
-            if not circle:
-                cth[0] = min(cth[0], 0.0)    # nothing enters through the sector edges
-                cth[nd] = max(cth[nd], 0.0)
-            w = ar / dtheta
-            # scan the directions once from the arc start; solve each arc of bins of
-            # this sweep as it closes
             n = 0
-            for m in range(nd + 1):
-                if m < nd:
-                    d = (start + m) % nd if circle else m
-                    inside = sweep[p, d] == s
-                else:
-                    inside = False
-                if inside:
+            narc = 0
+            for m in range(nd):
+                d = (start + m) % nd if circle else m
+                if sweep[p, d] == s:
                     idx[n] = d
                     n += 1
+                elif n > 0 and (narc == 0 or ends[narc - 1] < n):
+                    ends[narc] = n
+                    narc += 1
+            if narc == 0 or ends[narc - 1] < n:
+                ends[narc] = n
+                narc += 1
+            w = ar / dtheta
+            g0 = largest[p, 0]
+            g1 = largest[p, 1]
+            for f in range(f0, f1):
+                cgp = cg[p, f]
+                if cgp <= 0.0:
                     continue
-                if n == 0:
+                rt = rate[p, f]
+                if rt * g0 + g1 < skip:
+                    _upwind_bins(energy, rhs, lhs, cg, proj, nbr, held, held_value, p, f, cgp, idx, n)
                     continue
-                _solve_arc(energy, energy_old, source, diagonal, cg, proj, nbr, held, held_value,
-                           inv_dt, p, f, ar, w, cth, idx, n, full, circle, a, b, c, r, x, gam, u, z)
-                n = 0
+                if full:
+                    for q in range(nd + 1):
+                        cth[q] = w * (rt * faces[p, 0, q] + faces[p, 1, q])
+                    _solve_circle(energy, rhs, lhs, cg, proj, nbr, held, held_value, p, f, cgp, cth, idx,
+                                  a, b, c, r, x, gam, u, z)
+                    continue
+                _solve_arcs(energy, rhs, lhs, cg, proj, nbr, held, held_value, p, f, cgp, w * rt, w, faces,
+                            idx, ends, narc, circle, c, x)
+
+
+@numba.njit(cache=True, inline="always")
+def _solve_arcs(energy, rhs, lhs, cg, proj, nbr, held, held_value, p, f, cgp, w_rate, w, faces, idx, ends,
+                narc, circle, c, x):
+    """The arcs ``idx[ends[k-1]:ends[k]]`` of node p, frequency f, each by the Thomas algorithm,
+    eliminating as the rows are made: row m is ``-cp_lo E_{m-1} + b E_m + cm_hi E_{m+1} = r``
+    with the theta neighbours outside the arc (other sweeps) at their latest values on the
+    right-hand side. The face turning rates times A / dtheta are ``w_rate faces[p, 0] +
+    w faces[p, 1]`` (``w = A / dtheta``), made for the faces of the arc only."""
+    nd = energy.shape[2]
+    lo = 0
+    for k in range(narc):
+        hi = ends[k]
+        xprev = 0.0
+        cprev = 0.0
+        for m in range(lo, hi):
+            d = idx[m]
+            h = held[p, d]
+            if h >= 0:
+                # a held boundary bin: the row is E = held value
+                xprev = held_value[h, f, d]
+                x[m] = xprev
+                cprev = 0.0
+                c[m] = 0.0
+                continue
+            inflow, outflow = _upwind_terms(energy, cg, proj, nbr, p, f, d, cgp)
+            num = rhs[p, f, d] + inflow
+            clo = w_rate * faces[p, 0, d] + w * faces[p, 1, d]
+            chi = w_rate * faces[p, 0, d + 1] + w * faces[p, 1, d + 1]
+            if not circle:
+                if d == 0:
+                    clo = min(clo, 0.0)  # nothing enters through the sector edges
+                if d == nd - 1:
+                    chi = max(chi, 0.0)
+            bm = lhs[p, f, d] + outflow + (chi if chi > 0.0 else 0.0) - (clo if clo < 0.0 else 0.0)
+            cm_hi = chi if chi < 0.0 else 0.0
+            am = -clo if clo > 0.0 else 0.0
+            if m == lo and am != 0.0:
+                dlo = d - 1
+                if circle:
+                    dlo = dlo % nd
+                if dlo >= 0:
+                    num -= am * energy[p, f, dlo]
+                am = 0.0
+            cm = cm_hi
+            if m == hi - 1 and cm_hi != 0.0:
+                dhi = d + 1
+                if circle:
+                    dhi = dhi % nd
+                if dhi < nd:
+                    num -= cm_hi * energy[p, f, dhi]
+                cm = 0.0
+            inv = 1.0 / (bm - am * cprev)
+            xprev = (num - am * xprev) * inv
+            x[m] = xprev
+            cprev = cm * inv
+            c[m] = cprev
+        for m in range(hi - 2, lo - 1, -1):
+            x[m] -= c[m] * x[m + 1]
+        for m in range(lo, hi):
+            v = x[m]
+            energy[p, f, idx[m]] = v if v > 0.0 else 0.0
+        lo = hi
 
 
 @numba.njit(cache=True)
-def _solve_arc(energy, energy_old, source, diagonal, cg, proj, nbr, held, held_value, inv_dt,
-               p, f, ar, w, cth, idx, n, full, circle, a, b, c, r, x, gam, u, z):
-    """Tridiagonal (cyclic when ``full``) solve of one arc of bins ``idx[:n]`` at node p."""
+def _solve_circle(energy, rhs, lhs, cg, proj, nbr, held, held_value, p, f, cgp, cth, idx,
+                  a, b, c, r, x, gam, u, z):
+    """Cyclic tridiagonal solve of a node's whole circle of bins, all in one sweep (a
+    one-node-wide grid or a uniform sea; ``cth`` already carries the factor A / dtheta)."""
     nd = energy.shape[2]
-    for m in range(n):
+    for m in range(nd):
         d = idx[m]
         h = held[p, d]
         if h >= 0:
@@ -293,51 +393,15 @@ def _solve_arc(energy, energy_old, source, diagonal, cg, proj, nbr, held, held_v
             c[m] = 0.0
             r[m] = held_value[h, f, d]
             continue
-        dm = diagonal[p, f, d]
-        if dm > 0.0:
-            dm = 0.0
-        num = ar * (inv_dt * energy_old[p, f, d] + source[p, f, d] - dm * energy_old[p, f, d])
-        den = ar * (inv_dt - dm)
-        for face in range(4):
-            q = proj[p, face, d]
-            nb = nbr[p, face]
-            if nb == SELF:
-                continue
-            if q > 0.0:
-                den += q * cg[p, f]
-            elif nb >= 0:
-                num -= q * cg[nb, f] * energy[nb, f, d]
+        inflow, outflow = _upwind_terms(energy, cg, proj, nbr, p, f, d, cgp)
         chi = cth[d + 1]
         clo = cth[d]
-        den += w * ((chi if chi > 0.0 else 0.0) - (clo if clo < 0.0 else 0.0))
-        cm_hi = w * (chi if chi < 0.0 else 0.0)
-        cp_lo = w * (clo if clo > 0.0 else 0.0)
-        a[m] = 0.0
-        c[m] = 0.0
-        # theta neighbours inside the arc go to the matrix, outside to the right-hand side
-        if cm_hi != 0.0:
-            dhi = d + 1
-            if circle:
-                dhi = dhi % nd
-            if full or m + 1 < n:
-                c[m] = cm_hi
-            elif dhi < nd:
-                num -= cm_hi * energy[p, f, dhi]
-        if cp_lo != 0.0:
-            dlo = d - 1
-            if circle:
-                dlo = dlo % nd
-            if full or m > 0:
-                a[m] = -cp_lo
-            elif dlo >= 0:
-                num += cp_lo * energy[p, f, dlo]
-        b[m] = den
-        r[m] = num
-    if full:
-        _cyclic_solve(a[:n], b[:n], c[:n], r[:n], x[:n], gam[:n], u[:n], z[:n])
-    else:
-        _tridiag_solve(a[:n], b[:n], c[:n], r[:n], x[:n], gam[:n])
-    for m in range(n):
+        b[m] = lhs[p, f, d] + outflow + (chi if chi > 0.0 else 0.0) - (clo if clo < 0.0 else 0.0)
+        c[m] = chi if chi < 0.0 else 0.0
+        a[m] = -clo if clo > 0.0 else 0.0
+        r[m] = rhs[p, f, d] + inflow
+    _cyclic_solve(a, b, c, r, x, gam, u, z)
+    for m in range(nd):
         v = x[m]
         energy[p, f, idx[m]] = v if v > 0.0 else 0.0
 

@@ -186,3 +186,10 @@ class SourceTerms:
         if self.limiter is None:
             return None
         return self.limiter.apply(delta_energy, state, qb)
+
+    def limit_step(self, energy: np.ndarray, reference: np.ndarray, state: SourceState, qb: np.ndarray | None = None):
+        """Apply the limiter to the change of ``energy`` from ``reference`` (the start of the
+        step), in place and in one pass (no-op when ``limiter`` is None); returns as :meth:`limit`."""
+        if self.limiter is None:
+            return None
+        return self.limiter.apply_to_step(energy, reference, state, qb)

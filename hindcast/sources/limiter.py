@@ -17,6 +17,9 @@ Use from the time stepper, after the semi-implicit update ``dE`` is known::
 
     limit_change(dE, state)            # clips dE in place
     energy += dE
+
+or, on the new spectrum and the one at the start of the step, in one pass:
+``ActionLimiter().apply_to_step(energy, energy_start, state)``.
 """
 
 from __future__ import annotations
@@ -33,8 +36,11 @@ __all__ = ["ActionLimiter", "limit_change", "maximum_change"]
 
 
 @numba.njit(parallel=True, cache=True)
-def _limit_kernel(delta, k, cg, factor, qb, qb_threshold, use_qb, n_limited):
-    nnode, nfreq, ndir = delta.shape
+def _limit_kernel(values, reference, relative, k, cg, factor, qb, qb_threshold, use_qb, n_limited):
+    """Clip a step's change in place: ``values`` is the change itself (``relative`` False) or
+    the new spectrum, whose change from ``reference`` is clipped (``relative`` True: one
+    pass instead of a subtraction, a clip and an addition)."""
+    nnode, nfreq, ndir = values.shape
     for n in numba.prange(nnode):
         allow_decrease = use_qb and qb[n] > qb_threshold
         count = 0
@@ -42,12 +48,13 @@ def _limit_kernel(delta, k, cg, factor, qb, qb_threshold, use_qb, n_limited):
             kk = k[n, i]
             dmax = factor / (kk * kk * kk * cg[n, i])
             for j in range(ndir):
-                d = delta[n, i, j]
+                base = reference[n, i, j] if relative else 0.0
+                d = values[n, i, j] - base
                 if d > dmax:
-                    delta[n, i, j] = dmax
+                    values[n, i, j] = base + dmax
                     count += 1
                 elif d < -dmax and not allow_decrease:
-                    delta[n, i, j] = -dmax
+                    values[n, i, j] = base - dmax
                     count += 1
         n_limited[n] = count
 
@@ -102,11 +109,24 @@ class ActionLimiter:
         ValueError
             For arrays of the wrong shape or layout.
         """
-        if not isinstance(delta_energy, np.ndarray) or delta_energy.ndim != 3:
+        return self._clip(delta_energy, None, state, qb)
+
+    def apply_to_step(self, energy: np.ndarray, reference: np.ndarray, state: SourceState,
+                      qb: np.ndarray | None = None) -> np.ndarray:
+        """Clip the change of ``energy`` from ``reference`` (the spectrum at the start of the
+        step) in place, in one pass: ``energy = reference + clip(energy - reference)``; the
+        counts and errors are :meth:`apply`'s."""
+        if not isinstance(reference, np.ndarray) or reference.shape != np.shape(energy) or \
+                reference.dtype != np.float64 or not reference.flags.c_contiguous:
+            raise ValueError("reference: expected a C-contiguous float64 array shaped like energy")
+        return self._clip(energy, reference, state, qb)
+
+    def _clip(self, values, reference, state, qb):
+        if not isinstance(values, np.ndarray) or values.ndim != 3:
             raise ValueError("delta_energy: expected a float64 array [nnode, nfreq, ndir]")
-        if delta_energy.dtype != np.float64 or not delta_energy.flags.c_contiguous:
+        if values.dtype != np.float64 or not values.flags.c_contiguous:
             raise ValueError("delta_energy: expected a C-contiguous float64 array")
-        nnode, nfreq, _ = delta_energy.shape
+        nnode, nfreq, _ = values.shape
         for name in ("k", "cg"):
             value = getattr(state, name)
             if not isinstance(value, np.ndarray) or value.shape != (nnode, nfreq) or value.dtype != np.float64:
@@ -119,7 +139,8 @@ class ActionLimiter:
                 raise ValueError(f"qb: expected shape {(nnode,)}, got {qb_arr.shape}")
         counts = np.zeros(nnode, dtype=np.int64)
         _limit_kernel(
-            delta_energy, np.ascontiguousarray(state.k), np.ascontiguousarray(state.cg),
+            values, values if reference is None else reference, reference is not None,
+            np.ascontiguousarray(state.k), np.ascontiguousarray(state.cg),
             0.5 * self.fraction * self.alpha_pm, qb_arr, float(self.qb_threshold), qb is not None, counts,
         )
         return counts

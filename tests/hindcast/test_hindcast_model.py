@@ -78,7 +78,9 @@ class _BadPhysics:
 def test_nan_stops_the_run_naming_node_bin_and_time():
     model = _small_model()
     model.physics = _BadPhysics()
-    sim = Simulation(model, 600.0, start="2026-01-01T00:00")
+    # refraction as a fractional step: coupled into the sweep, the NaN would reach the
+    # node's other directions within the same step, and the first one found is named
+    sim = Simulation(model, 600.0, start="2026-01-01T00:00", coupled=False)
     with pytest.raises(NumericalBlowUp) as err:
         sim.run(3600.0, show_progress=False)
     msg = str(err.value)

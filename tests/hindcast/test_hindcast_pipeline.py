@@ -405,3 +405,21 @@ def test_a_truncated_hot_start_is_a_one_line_error(reduced_run, tmp_path, capsys
     assert main(["hindcast", str(SAMPLE), "--out", str(run), *REDUCED, "--resume"]) == 2
     err = capsys.readouterr().err.strip()
     assert "\n" not in err and "hotstart.npz: cannot read the hot start" in err and "without --resume" in err
+
+
+def test_air_and_water_density_reach_the_wind_input():
+    # SWAN's 1.28 kg/m3 (the case default is the ISA 1.225): Snyder/Komen growth scales with
+    # rho_air / rho_water, so the wind source scales with it exactly
+    setups = [build(load_case(SAMPLE, {**OVERRIDES, "physics.rho_air": rho})) for rho in (1.225, 1.28)]
+    assert [s.model.rho_air for s in setups] == [1.225, 1.28]
+    sources = []
+    for s in setups:
+        state = s.model.source_state(0.0, s.case.period.t0)
+        e = np.ascontiguousarray(np.ones((s.grid.nnode, s.spectral.nfreq, s.spectral.ndir)) * 1e-3)
+        src, diag = np.zeros_like(e), np.zeros_like(e)
+        s.model.physics.wind.accumulate(e, state, src, diag)
+        sources.append(diag)
+    positive = sources[0] > 0
+    assert positive.any()
+    np.testing.assert_allclose(sources[1][positive], sources[0][positive] * 1.28 / 1.225, rtol=1e-12)
+

@@ -102,7 +102,10 @@ def test_shoaling_on_1_in_50_follows_energy_flux():
     assert got[-1] > 1.1  # it really shoaled
 
 
-def test_refraction_on_straight_slope_follows_snell():
+def _snell_strip():
+    """A 2 km strip on a 1:100 slope (30 -> 10 m) with one bin (0.1 Hz, 40 deg) entering at
+    the west edge: (grid, spectral grid, boundary spectrum, depth, frequency and direction
+    index)."""
     sp = SpectralGrid(0.03, 1.0, 37, 36)
     dx = 40.0
     x = np.arange(50) * dx
@@ -112,6 +115,11 @@ def test_refraction_on_straight_slope_follows_snell():
     j = int(np.argmin(np.abs(sp.theta - np.deg2rad(40.0))))
     e0 = np.zeros((sp.nfreq, sp.ndir))
     e0[i, j] = 1.0
+    return grid, sp, e0, depth, i, j
+
+
+def test_refraction_on_straight_slope_follows_snell():
+    grid, sp, e0, depth, i, j = _snell_strip()
     sim = Simulation(Model(grid, sp, boundary={"west": e0}), 600.0, initial="zero")
     res = sim.run_stationary(max_iterations=10, drel=1e-6, dhoval=1e-8, dtoval=1e-8)
     assert res.converged
@@ -120,6 +128,21 @@ def test_refraction_on_straight_slope_follows_snell():
     snell = np.rad2deg(np.arcsin(np.sin(sp.theta[j]) * c / c[0]))
     assert snell[-1] < 33.0  # a real turn of more than 7 degrees
     assert np.max(np.abs(theta - snell)) < 2.0
+
+
+def test_time_stepping_reaches_the_stationary_refraction_exactly():
+    # refraction inside the sweeps: the fixed point of the time stepping is the stationary
+    # solution itself (Snell), whatever the step; a fractional step would bias it by O(dt)
+    grid, sp, e0, _, _, _ = _snell_strip()
+    steady = Simulation(Model(grid, sp, boundary={"west": e0}), 600.0, initial="zero")
+    steady.run_stationary(max_iterations=30, drel=1e-9, dhoval=1e-12, dtoval=1e-12)
+    stepped = Simulation(Model(grid, sp, boundary={"west": e0}), 600.0, initial="zero")
+    stepped.run(60 * 600.0, show_progress=False)
+    scale = steady.energy.max()
+    assert np.max(np.abs(stepped.energy - steady.energy)) < 1e-6 * scale
+    split = Simulation(Model(grid, sp, boundary={"west": e0}), 600.0, initial="zero", coupled=False)
+    split.run(60 * 600.0, show_progress=False)
+    assert np.max(np.abs(split.energy - steady.energy)) > 1e-3 * scale  # the O(dt) bias is real
 
 
 def _slope_case(grid, angle_deg=0.0):

@@ -258,6 +258,22 @@ def test_limiter_caps_at_a_tenth_of_phillips():
     np.testing.assert_allclose(ActionLimiter().maximum_change(state), cap, rtol=1e-12)
 
 
+def test_limiter_on_the_new_spectrum_equals_the_limited_change():
+    energy, state = one_node(depth=30.0)
+    cap = 0.1 * 8.1e-3 / (2 * state.k**3 * state.cg)
+    rng = np.random.default_rng(3)
+    delta = np.ascontiguousarray(rng.uniform(-3.0, 3.0, energy.shape) * cap[:, :, None])
+    start = np.ascontiguousarray(energy + 3.0 * cap[:, :, None])  # so start + delta >= 0
+    new = start + delta
+    counts = ActionLimiter().apply_to_step(new, start, state)
+    limited = delta.copy()
+    assert np.array_equal(limit_change(limited, state), counts)
+    np.testing.assert_allclose(new, start + limited, rtol=1e-14, atol=0.0)
+    assert 0 < counts[0] < delta.size
+    with pytest.raises(ValueError, match="reference"):
+        ActionLimiter().apply_to_step(new, start[:, :-1], state)
+
+
 def test_limiter_lets_decreases_pass_where_breaking():
     energy, state = one_node(depth=30.0)
     cap = 0.1 * 8.1e-3 / (2 * state.k**3 * state.cg)
