@@ -672,9 +672,16 @@ class Propagator:
             nbr[inside, face] = (j2 * nx + i2)[inside]
         self.nbr = nbr
         self.proj = np.ascontiguousarray(np.einsum("pfc,cd->pfd", faces, et))
-        # sweep: +i if the east face is outflow-ish (flow towards +i), etc.
+        # sweep: +i if the east face is outflow-ish (flow towards +i), etc. A bin parallel to
+        # the i (or j) faces has a projection at round-off level there, whose sign would
+        # follow the last bits of the node coordinates and put neighbouring nodes' bins in
+        # different sweeps: the upwind neighbour then lags a step (Gauss-Seidel), and moving
+        # the grid by 0.1 mm changed Hs by 3 cm. Below 1e-9 of the face length it counts as 0.
+        length = np.linalg.norm(faces, axis=2)  # [nnode, 4]
         ui = self.proj[:, 0, :] - self.proj[:, 2, :]
         uj = self.proj[:, 1, :] - self.proj[:, 3, :]
+        ui[np.abs(ui) <= 1e-9 * (length[:, 0] + length[:, 2])[:, None]] = 0.0
+        uj[np.abs(uj) <= 1e-9 * (length[:, 1] + length[:, 3])[:, None]] = 0.0
         self.sweep = ((ui < 0).astype(np.int8) + 2 * (uj < 0).astype(np.int8)).astype(np.int8)
         # held bins: entering through an open edge face
         self.held = np.full((nnode, nd), -1, dtype=np.int64)
@@ -686,7 +693,6 @@ class Propagator:
         values = [np.zeros((1, spectral.nfreq, nd))]
         nrow = 1
         self.boundary_rows = {}
-        length = np.linalg.norm(faces, axis=2)  # [nnode, 4]
         along = {"east": jj.ravel(), "west": jj.ravel(), "north": ii.ravel(), "south": ii.ravel()}
         nedge = {"east": ny, "west": ny, "north": nx, "south": nx}
         for side, face in sides.items():

@@ -423,3 +423,35 @@ def test_air_and_water_density_reach_the_wind_input():
     assert positive.any()
     np.testing.assert_allclose(sources[1][positive], sources[0][positive] * 1.28 / 1.225, rtol=1e-12)
 
+
+def test_results_move_continuously_with_the_grid_anchor():
+    # moving the output point that anchors the grid by 1e-9 deg (0.1 mm) used to change Hs by
+    # 3 cm after one step: bins parallel to a face took the round-off sign of their
+    # projection, so neighbouring nodes solved them in different sweeps (a lagged upwind
+    # value); now they stay within round-off of each other
+    from hindcast.model import Simulation
+
+    def run(shift_deg):
+        case = load_case(SAMPLE, {**OVERRIDES, "grid.dx": 4000.0, "grid.dy": 4000.0})
+        data = case_mapping_with_shifted_anchor(case, shift_deg)
+        setup = build(case_from_mapping(data, SAMPLE.parent))
+        sim = Simulation(setup.model, case.period.timestep, start=case.period.t0, initial=case.physics.initial)
+        for _ in range(6):
+            sim.step()
+        return integral_parameters(sim.energy, setup.spectral)["hs"], setup.model.propagator.sweep
+
+    def case_mapping_with_shifted_anchor(case, shift_deg):
+        import tomllib
+
+        from hindcast.case import dump_case
+
+        data = tomllib.loads(dump_case(case))
+        for point in data["output"]["points"]:
+            if point["name"] == data["grid"]["node_on"]:
+                point["lon"] += shift_deg
+        return data
+
+    hs_a, sweep_a = run(0.0)
+    hs_b, sweep_b = run(1e-9)
+    assert np.array_equal(sweep_a, sweep_b)
+    assert np.max(np.abs(hs_a - hs_b)) < 1e-6
