@@ -356,6 +356,17 @@ def nearest_wet_node(lon, lat, depth, site_lon, site_lat, min_depth=0.1,
     return result
 
 
+def _anchor_in_region(site_lon, site_lat, region, step_x, step_y, names, unit):
+    """The region's bounds, after checking the spacings and that the anchor lies inside."""
+    if not (step_x > 0 and step_y > 0):
+        raise WavechainError(f"grid spacing: expected {names} > 0 {unit}, got {step_x}, {step_y}")
+    lon_min, lon_max, lat_min, lat_max = region
+    if not (lon_min <= site_lon <= lon_max and lat_min <= site_lat <= lat_max):
+        raise WavechainError(f"site at lon {site_lon}, lat {site_lat} lies outside the region "
+                             f"lon {lon_min}..{lon_max}, lat {lat_min}..{lat_max}")
+    return lon_min, lon_max, lat_min, lat_max
+
+
 def grid_through_point(site_lon, site_lat, crs, region, dx, dy=None) -> dict:
     """A regular projected grid covering ``region`` with one node exactly on a site.
 
@@ -377,12 +388,7 @@ def grid_through_point(site_lon, site_lat, crs, region, dx, dy=None) -> dict:
     from pyproj import Transformer
 
     dy = dx if dy is None else dy
-    if not (dx > 0 and dy > 0):
-        raise WavechainError(f"grid spacing: expected dx, dy > 0 m, got {dx}, {dy}")
-    lon_min, lon_max, lat_min, lat_max = region
-    if not (lon_min <= site_lon <= lon_max and lat_min <= site_lat <= lat_max):
-        raise WavechainError(f"site at lon {site_lon}, lat {site_lat} lies outside the region "
-                             f"lon {lon_min}..{lon_max}, lat {lat_min}..{lat_max}")
+    lon_min, lon_max, lat_min, lat_max = _anchor_in_region(site_lon, site_lat, region, dx, dy, "dx, dy", "m")
     fwd = Transformer.from_crs("EPSG:4326", crs, always_xy=True)
     inv = Transformer.from_crs(crs, "EPSG:4326", always_xy=True)
     edge_lon = np.concatenate([np.linspace(lon_min, lon_max, 200), np.full(200, lon_max),
@@ -401,6 +407,36 @@ def grid_through_point(site_lon, site_lat, crs, region, dx, dy=None) -> dict:
     glon, glat = inv.transform(xx, yy)
     return {"x": x, "y": y, "lon": np.asarray(glon), "lat": np.asarray(glat), "iy": iy, "ix": ix,
             "crs": str(crs)}
+
+
+def lonlat_through_point(site_lon, site_lat, region, dlon, dlat=None) -> dict:
+    """A regular lon/lat grid inside ``region`` with one node exactly on a site.
+
+    Nodes are lon_i = lon_b + (i - i_b) dlon, lat_j = lat_b + (j - j_b) dlat with (lon_b,
+    lat_b) the site; i_b, j_b are chosen so that the nodes fill the region's box and never
+    pass its edges (a box whose edges lie a whole number of spacings from the site is met
+    exactly).
+
+    Parameters
+    ----------
+    site_lon, site_lat : float (degrees). region : (lon_min, lon_max, lat_min, lat_max) in
+    degrees. dlon, dlat : float, node spacing (degrees); dlat defaults to dlon.
+
+    Returns
+    -------
+    dict with ``lon``, ``lat`` (2-D, ny x nx, degrees), ``iy``, ``ix`` (the site's node).
+    """
+    dlat = dlon if dlat is None else dlat
+    lon_min, lon_max, lat_min, lat_max = _anchor_in_region(site_lon, site_lat, region, dlon, dlat, "dlon, dlat",
+                                                           "deg")
+    ix = int(np.floor((site_lon - lon_min) / dlon + 1e-9))
+    iy = int(np.floor((site_lat - lat_min) / dlat + 1e-9))
+    nx = ix + int(np.floor((lon_max - site_lon) / dlon + 1e-9)) + 1
+    ny = iy + int(np.floor((lat_max - site_lat) / dlat + 1e-9)) + 1
+    lon = site_lon + (np.arange(nx) - ix) * dlon
+    lat = site_lat + (np.arange(ny) - iy) * dlat
+    glon, glat = np.meshgrid(lon, lat)
+    return {"lon": glon, "lat": glat, "iy": iy, "ix": ix}
 
 
 def site_weights(lon, lat, site_lon, site_lat, depth=None, min_depth=0.1, site="buoy") -> dict:

@@ -15,8 +15,10 @@ Tables
 ``[case]`` name, description. ``[files]`` wind (ERA5 u10/v10), bathymetry (EMODnet DTM),
 boundary (ERA5 swh/pp1d|mwp/mwd; "" = no boundary forcing), buoy (optional, for
 ``wavechain compare``); paths relative to the case file. ``[region]`` lon_min, lon_max,
-lat_min, lat_max (deg). ``[grid]`` projection, dx, dy (m), node_on (an output point to put
-a node on, "" = grid anchored at the region centre), depth ("sample"|"mean"), min_depth (m).
+lat_min, lat_max (deg). ``[grid]`` kind ("projected": regular in m in ``projection``, dx,
+dy (m), over the region's projected box | "spherical": regular in lon/lat, dlon, dlat (deg),
+inside the region's box, spherical metrics), node_on (an output point to put a node on, "" =
+grid anchored at the region centre), depth ("sample"|"mean"), min_depth (m).
 ``[spectral]`` fmin, fmax (Hz), nfreq, ndir. ``[period]`` start, end, timestep (s), spinup
 (s), output_interval (s), restart_interval (s; default 6 h). ``[boundary]`` source ("parametric": JONSWAP
 from ERA5 wave parameters | "spectra": point spectra read by wavespectra ``read_<reader>`` |
@@ -92,20 +94,39 @@ class Region:
                               f"{self.lat_min}, {self.lat_max}")
 
 
+#: ``[grid] kind``: a regular grid in metres in ``projection`` covering the region's projected
+#: box, or a regular lon/lat grid in degrees (``dlon``, ``dlat``) inside the region's box, with
+#: spherical metrics (SWAN ``CGRID ... SPHERICAL``).
+GRID_KINDS = ("projected", "spherical")
+
+
 @dataclass(frozen=True)
 class GridConfig:
+    kind: str = "projected"
     projection: str = "EPSG:3857"
     dx: float = 1000.0
     dy: float = 0.0  # 0 = same as dx (resolved on load)
+    dlon: float = 0.0
+    dlat: float = 0.0  # 0 = same as dlon (resolved on load)
     node_on: str = ""
     depth: str = "sample"
     min_depth: float = 0.5
 
     def __post_init__(self):
+        choice("[grid] kind", self.kind, GRID_KINDS)
         positive("[grid] dx", self.dx, "m")
         if self.dy == 0.0:
             object.__setattr__(self, "dy", float(self.dx))
         positive("[grid] dy", self.dy, "m")
+        if self.kind == "spherical":
+            if not (isinstance(self.dlon, (int, float)) and 0.0 < self.dlon <= 5.0):
+                raise ConfigError(f"[grid] dlon: a spherical grid needs its longitude spacing in degrees, "
+                                  f"0 < dlon <= 5, got {self.dlon!r}")
+            if self.dlat == 0.0:
+                object.__setattr__(self, "dlat", float(self.dlon))
+            if not (isinstance(self.dlat, (int, float)) and 0.0 < self.dlat <= 5.0):
+                raise ConfigError(f"[grid] dlat: expected the latitude spacing in degrees, 0 < dlat <= 5, "
+                                  f"got {self.dlat!r}")
         if self.depth not in ("sample", "mean"):
             raise ConfigError(f"[grid] depth: expected 'sample' or 'mean', got {self.depth!r}")
         if not self.min_depth >= 0:

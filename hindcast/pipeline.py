@@ -2,8 +2,10 @@
 
 ``run_case(case, run_dir)`` is what ``wavechain hindcast CASE.toml`` does:
 
-1. grid: a regular grid in the case projection over the region, with a node exactly on
-   ``[grid] node_on`` (:func:`hindcast.buoys.grid_through_point`), as
+1. grid: a regular grid in the case projection over the region's projected box
+   (:func:`hindcast.buoys.grid_through_point`), or a regular lon/lat grid inside the
+   region's box (``[grid] kind = "spherical"``, :func:`hindcast.buoys.lonlat_through_point`),
+   with a node exactly on ``[grid] node_on``, as
    :meth:`hindcast.grid.Grid.from_lonlat` (metrics, scale factor, meridian convergence);
    ``[boundary] source`` = parametric (ERA5 wave parameters) or spectra (point spectra);
 2. depth from the DTM (``[grid] depth`` = sample | mean), nodes at or above ``min_depth``
@@ -45,7 +47,7 @@ from hindcast.model import Model, Simulation, Wind
 from hindcast.output import PARAMETER_ATTRS, fields_dataset, spectra_dataset
 from hindcast.parameters import PARAMETER_NAMES, integral_parameters
 from hindcast.spectral import SpectralGrid, cartesian_to_nautical
-from wavebase.errors import ConfigError, LimitExceeded
+from wavebase.errors import ConfigError, LimitExceeded, WavechainError
 from wavebase.files import atomic_path, read_npz, write_netcdf, write_text
 from wavebase.progress import progress
 from wavebase.runs import StopRequest
@@ -85,6 +87,11 @@ class RunResult:
     paths: dict
 
 
+#: The CRS that carries a spherical grid's metrics: Mercator is conformal, so with its point
+#: scale factor (sec(lat) on the sphere) a cell's sides come out as R cos(lat) dlon and R dlat.
+SPHERICAL_METRICS_CRS = "EPSG:3857"
+
+
 def _grid(case: Case):
     r, spec = case.region, case.grid
     if spec.node_on:
@@ -92,8 +99,41 @@ def _grid(case: Case):
         anchor = (p.lon, p.lat)
     else:
         anchor = (0.5 * (r.lon_min + r.lon_max), 0.5 * (r.lat_min + r.lat_max))
-    return buoys.grid_through_point(anchor[0], anchor[1], spec.projection,
-                                    (r.lon_min, r.lon_max, r.lat_min, r.lat_max), spec.dx, spec.dy)
+    box = (r.lon_min, r.lon_max, r.lat_min, r.lat_max)
+    if spec.kind == "spherical":
+        return buoys.lonlat_through_point(anchor[0], anchor[1], box, spec.dlon, spec.dlat)
+    return buoys.grid_through_point(anchor[0], anchor[1], spec.projection, box, spec.dx, spec.dy)
+
+
+def _spacing(case: Case) -> str:
+    g = case.grid
+    if g.kind == "spherical":
+        return f"[grid] dlon = {g.dlon:g} deg, dlat = {g.dlat:g} deg"
+    return f"[grid] dx = {g.dx:g} m, dy = {g.dy:g} m"
+
+
+class _NodesBeyondRegion:
+    """Says, when an input does not cover the grid's nodes, that a projected grid covers
+    the region's projected box, which reaches beyond the lon/lat box itself."""
+
+    def __init__(self, case: Case, nodes: dict):
+        self.case, self.nodes = case, nodes
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, kind, err, tb):
+        if not isinstance(err, WavechainError) or "does not cover the requested region" not in str(err):
+            return False
+        g, r = self.case.grid, self.case.region
+        if g.kind != "projected":
+            return False
+        lon, lat = self.nodes["lon"], self.nodes["lat"]
+        raise WavechainError(
+            f"{err}; the requested points are the grid's nodes, which cover the {g.projection} box around "
+            f"[region] lon {r.lon_min:g}..{r.lon_max:g}, lat {r.lat_min:g}..{r.lat_max:g} and so reach lon "
+            f"{lon.min():.3f}..{lon.max():.3f}, lat {lat.min():.3f}..{lat.max():.3f}: give an input that covers "
+            f"that, a smaller region, or [grid] kind = \"spherical\" (a lon/lat grid inside the region)") from err
 
 
 def build(case: Case) -> Setup:
@@ -108,15 +148,19 @@ def build(case: Case) -> Setup:
     nodes = _grid(case)  # {"lon", "lat"} of the grid nodes (deg)
     ny, nx = nodes["lon"].shape
     if nx < 3 or ny < 3:
-        raise ConfigError(f"[grid] dx = {case.grid.dx} m, dy = {case.grid.dy} m: only {nx} x {ny} nodes "
-                          "fit the region; expected at least 3 x 3")
+        raise ConfigError(f"{_spacing(case)}: only {nx} x {ny} nodes fit the region; expected at least 3 x 3")
+    beyond = _NodesBeyondRegion(case, nodes)
     bathy = forcing.open_bathymetry(case.files.bathymetry)
-    depth = forcing.depth_on_grid(bathy, nodes["lon"], nodes["lat"], method=case.grid.depth)
+    with beyond:
+        depth = forcing.depth_on_grid(bathy, nodes["lon"], nodes["lat"], method=case.grid.depth)
     depth = np.where(depth > case.grid.min_depth, depth, np.minimum(depth, 0.0))
-    grid = Grid.from_lonlat(nodes["lon"], nodes["lat"], depth, crs=case.grid.projection)
+    metrics = SPHERICAL_METRICS_CRS if case.grid.kind == "spherical" else case.grid.projection
+    grid = Grid.from_lonlat(nodes["lon"], nodes["lat"], depth, crs=metrics)
     spectral = SpectralGrid(case.spectral.fmin, case.spectral.fmax, case.spectral.nfreq, case.spectral.ndir)
     per = case.period
-    wind_ds = forcing.wind_on_grid(forcing.open_era5_wind(case.files.wind), nodes["lon"], nodes["lat"], per.t0, per.t1)
+    with beyond:
+        wind_ds = forcing.wind_on_grid(forcing.open_era5_wind(case.files.wind), nodes["lon"], nodes["lat"],
+                                       per.t0, per.t1)
     u, v = np.asarray(wind_ds["u10"].values), np.asarray(wind_ds["v10"].values)
     wind = Wind(np.hypot(u, v), cartesian_to_nautical(np.arctan2(v, u)),
                 times=np.asarray(wind_ds["time"].values, "datetime64[ns]"))
@@ -124,8 +168,9 @@ def build(case: Case) -> Setup:
     t_end = per.t0 + np.timedelta64(int(round(per.nsteps * per.timestep * 1e9)), "ns")  # the last time level
     if case.boundary.source == "parametric":
         waves = boundary_forcing.open_era5_waves(case.files.boundary, gamma=case.boundary.gamma)
-        boundary = parametric_boundary(grid, spectral, waves, per.t0, t_end, case.boundary.sides,
-                                       case.boundary.gamma, case.boundary.dspr)
+        with beyond:
+            boundary = parametric_boundary(grid, spectral, waves, per.t0, t_end, case.boundary.sides,
+                                           case.boundary.gamma, case.boundary.dspr)
     elif case.boundary.source == "spectra":
         points = open_point_spectra(case.files.boundary, case.boundary.reader)
         boundary = file_boundary(grid, spectral, points, per.t0, t_end, case.boundary.sides)
@@ -136,13 +181,14 @@ def build(case: Case) -> Setup:
     cfl = model.propagator.courant_max(model.cg, per.timestep)
     if cfl > case.numerics.max_cfl:
         raise LimitExceeded(
-            f"[grid] dx = {case.grid.dx:g} m with [period] timestep = {per.timestep:g} s gives a Courant number "
+            f"{_spacing(case)} with [period] timestep = {per.timestep:g} s gives a Courant number "
             f"{cfl:.3g} > [numerics] max_cfl = {case.numerics.max_cfl:g}; the propagation scheme is implicit and "
             f"unconditionally stable, so this is its accuracy limit: use timestep <= "
             f"{per.timestep * case.numerics.max_cfl / cfl:.4g} s, a coarser grid or a larger max_cfl")
-    log.info("grid %d x %d nodes at %g x %g m (%s), %d wet; spectral %d x %d; Courant %.2f (max_cfl %g)",
-             nx, ny, case.grid.dx, case.grid.dy, case.grid.projection, int(grid.wet.sum()),
-             spectral.nfreq, spectral.ndir, cfl, case.numerics.max_cfl)
+    where = "spherical" if case.grid.kind == "spherical" else case.grid.projection
+    log.info("grid %d x %d nodes, %s (%s), %d wet; spectral %d x %d; Courant %.2f (max_cfl %g)",
+             nx, ny, _spacing(case), where, int(grid.wet.sum()), spectral.nfreq, spectral.ndir, cfl,
+             case.numerics.max_cfl)
     sites = []
     for p in case.output.points:
         node = buoys.nearest_wet_node(nodes["lon"], nodes["lat"], depth, p.lon, p.lat,

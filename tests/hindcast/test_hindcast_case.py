@@ -62,6 +62,7 @@ def test_unknown_table_and_missing_period():
     ("grid", "node_on", "NOWHERE", "no output point named 'NOWHERE'"),
     ("grid", "dx", -5.0, r"\[grid\] dx: expected a positive finite number in m, got -5.0"),
     ("grid", "depth", "median", "expected 'sample' or 'mean'"),
+    ("grid", "kind", "curvy", r"\[grid\] kind: expected one of projected, spherical"),
     ("spectral", "nfreq", 2, "at least 3"),
     ("period", "end", "2019-11-11T00:00:00", "expected a time after start"),
     ("period", "output_interval", 1000.0, "not a multiple of the timestep"),
@@ -119,3 +120,13 @@ def test_hot_start_default_is_every_six_hours_in_whole_timesteps():
                   output_interval=2800.0).restart_interval == 30 * 700.0
     assert Period("2019-11-12T00:00", "2019-11-13T00:00", timestep=600.0, restart_interval=1200.0).restart_interval \
         == 1200.0
+
+
+def test_a_spherical_grid_needs_its_spacing_in_degrees():
+    data = sample_data()
+    data["grid"]["kind"] = "spherical"
+    with pytest.raises(ConfigError, match=r"\[grid\] dlon: a spherical grid needs its longitude spacing in degrees"):
+        build(data)
+    data["grid"]["dlon"] = 0.02
+    case = build(data)
+    assert (case.grid.dlon, case.grid.dlat) == (0.02, 0.02)

@@ -455,3 +455,50 @@ def test_results_move_continuously_with_the_grid_anchor():
     hs_b, sweep_b = run(1e-9)
     assert np.array_equal(sweep_a, sweep_b)
     assert np.max(np.abs(hs_a - hs_b)) < 1e-6
+
+
+SPHERICAL = {"grid.kind": "spherical", "grid.dlon": 0.09, "grid.dlat": 0.072}  # ~8 km at 37 N
+
+
+def test_spherical_grid_fills_the_lonlat_box_with_spherical_metrics():
+    case = load_case(SAMPLE, {**OVERRIDES, **SPHERICAL})
+    setup = build(case)
+    g, r = setup.grid, case.region
+    # a regular lon/lat lattice through the anchor (MAZARA), inside the region's box
+    lon, lat = g.lon, g.lat
+    np.testing.assert_allclose(np.diff(lon, axis=1), 0.09, atol=1e-9)
+    np.testing.assert_allclose(np.diff(lat, axis=0), 0.072, atol=1e-9)
+    assert lon.min() >= r.lon_min and lon.max() <= r.lon_max and lat.min() >= r.lat_min and lat.max() <= r.lat_max
+    assert lon.min() - r.lon_min < 0.09 and r.lat_max - lat.max() < 0.072
+    mazara = case.point("MAZARA")
+    assert np.min(np.hypot(lon - mazara.lon, lat - mazara.lat)) < 1e-9
+    # cell sides as on the sphere: R cos(lat) dlon and R dlat (R the local radius, within 0.5 %)
+    spacing_x = np.hypot(np.diff(g.x, axis=1), np.diff(g.y, axis=1)) / (0.5 * (g.scale[:, 1:] + g.scale[:, :-1]))
+    spacing_y = np.hypot(np.diff(g.x, axis=0), np.diff(g.y, axis=0)) / (0.5 * (g.scale[1:] + g.scale[:-1]))
+    radius = 6371e3
+    mid_lat = np.deg2rad(0.5 * (lat[:, 1:] + lat[:, :-1]))
+    np.testing.assert_allclose(spacing_x, radius * np.cos(mid_lat) * np.deg2rad(0.09), rtol=5e-3)
+    np.testing.assert_allclose(spacing_y, radius * np.deg2rad(0.072), rtol=5e-3)
+
+
+def test_sample_storm_on_a_spherical_grid_matches_the_projected_one(tmp_path):
+    hs = {}
+    for name, extra in (("projected", []), ("spherical", [f"--set=grid.{k[5:]}={v!r}".replace("'", '"')
+                                                         for k, v in SPHERICAL.items()])):
+        out = tmp_path / name
+        assert main(["hindcast", str(SAMPLE), "--out", str(out), *REDUCED, *extra]) == 0
+        with xr.open_dataset(out / "points.nc") as points:
+            hs[name] = points.hs.isel(site=0).values
+    # different nodes, depths and land masks at 8 km: the buoy's Hs agrees within 5 % after
+    # the first hour
+    np.testing.assert_allclose(hs["spherical"][6:], hs["projected"][6:], rtol=0.05)
+
+
+def test_a_projected_grid_beyond_the_inputs_is_explained():
+    wide = {**OVERRIDES, "region.lon_min": 11.5, "region.lon_max": 13.75, "region.lat_min": 36.4,
+            "region.lat_max": 38.0}
+    with pytest.raises(WavechainError, match=r"EPSG:32633 box around \[region\] lon 11.5..13.75.*"
+                                             r"kind = \"spherical\"") as info:
+        build(load_case(SAMPLE, wide))
+    assert "\n" not in str(info.value)
+    build(load_case(SAMPLE, {**wide, **SPHERICAL}))  # the same box as a lon/lat grid fits the inputs
