@@ -14,10 +14,13 @@ Tables
 ------
 ``[case]`` name, description. ``[files]`` wind (ERA5 u10/v10), bathymetry (EMODnet DTM),
 boundary (ERA5 swh/pp1d|mwp/mwd; "" = no boundary forcing), buoy (optional, for
-``wavechain compare``); paths relative to the case file. ``[region]`` lon_min, lon_max,
+``wavechain compare``), grid (the curvilinear grid file, netCDF: 2-D node ``lon``/``lat``
+with CF standard names, optional ``mask`` (1 sea, 0 land) and ``depth`` (m, positive down),
+used instead of the DTM where given); paths relative to the case file. ``[region]`` lon_min, lon_max,
 lat_min, lat_max (deg). ``[grid]`` kind ("projected": regular in m in ``projection``, dx,
 dy (m), over the region's projected box | "spherical": regular in lon/lat, dlon, dlat (deg),
-inside the region's box, spherical metrics), node_on (an output point to put a node on, "" =
+inside the region's box, spherical metrics | "curvilinear": the nodes of ``[files] grid``,
+metrics in ``projection``), node_on (an output point to put a node on, "" =
 grid anchored at the region centre), depth ("sample"|"mean"), min_depth (m).
 ``[spectral]`` fmin, fmax (Hz), nfreq, ndir. ``[period]`` start, end, timestep (s), spinup
 (s), output_interval (s), restart_interval (s; default 6 h). ``[boundary]`` source ("parametric": JONSWAP
@@ -76,6 +79,7 @@ class Files:
     bathymetry: str
     boundary: str = ""
     buoy: str = ""
+    grid: str = ""
 
 
 @dataclass(frozen=True)
@@ -95,9 +99,10 @@ class Region:
 
 
 #: ``[grid] kind``: a regular grid in metres in ``projection`` covering the region's projected
-#: box, or a regular lon/lat grid in degrees (``dlon``, ``dlat``) inside the region's box, with
-#: spherical metrics (SWAN ``CGRID ... SPHERICAL``).
-GRID_KINDS = ("projected", "spherical")
+#: box, a regular lon/lat grid in degrees (``dlon``, ``dlat``) inside the region's box, with
+#: spherical metrics (SWAN ``CGRID ... SPHERICAL``), or the nodes of ``[files] grid``
+#: (SWAN ``CGRID CURVILINEAR``; metrics in ``projection``).
+GRID_KINDS = ("projected", "spherical", "curvilinear")
 
 
 @dataclass(frozen=True)
@@ -378,6 +383,9 @@ def case_from_mapping(data: Mapping[str, Any], base_dir: str | Path = ".", sourc
     for name in ("wind", "bathymetry"):
         if not Path(getattr(case.files, name)).is_file():
             raise ConfigError(f"{source} [files] {name}: file not found: {getattr(case.files, name)}")
+    if case.grid.kind == "curvilinear" and not Path(case.files.grid or ".").is_file():
+        raise ConfigError(f"{source} [files] grid: [grid] kind = 'curvilinear' needs a grid file (netCDF, 2-D "
+                          f"node lon/lat), not found: {case.files.grid!r}")
     if case.boundary.source != "none" and case.files.boundary == "":
         raise ConfigError(f"{source} [boundary] source = {case.boundary.source!r} needs [files] boundary "
                           "(ERA5 swh/pp1d/mwd, or point spectra); or set source = 'none'")

@@ -313,6 +313,78 @@ def fill_nearest(field, valid=None):
     return f, filled
 
 
+def open_grid_file(path: str | Path) -> dict:
+    """Read a curvilinear grid: 2-D node longitudes and latitudes, optionally a mask and depth.
+
+    The coordinates are the variables whose ``standard_name`` is ``longitude`` / ``latitude``
+    (CF), else ``lon``/``longitude`` and ``lat``/``latitude``, shaped [ny, nx] (any two
+    dimension names). ``mask`` (1 = computed sea node, 0 = land) and ``depth`` (m, positive
+    down; or ``elevation``, positive up) are optional. A grid whose first cell is
+    left-handed (j running clockwise of i, e.g. latitude falling along j on an eastward i) is
+    flipped along j, as the solver needs a right-handed grid; the flip is logged.
+
+    Returns
+    -------
+    dict with ``lon``, ``lat`` (float64 [ny, nx], degrees) and ``mask`` (bool) and
+    ``depth`` (m) or None each, and ``flipped`` (bool).
+
+    Raises
+    ------
+    WavechainError
+        A missing file or coordinate, coordinates that are not 2-D of one shape with at least
+        3 x 3 nodes, non-finite node coordinates, or a mask or depth of another shape.
+    """
+    source = str(path)
+    ds = open_dataset(path)
+
+    def find(standard, names):
+        for name, var in ds.variables.items():
+            if var.attrs.get("standard_name") == standard:
+                return name
+        for name in names:
+            if name in ds.variables:
+                return name
+        raise WavechainError(f"{source}: no node {standard}; expected a 2-D variable with standard_name "
+                             f"'{standard}' or named {' or '.join(names)}")
+
+    lon_name, lat_name = find("longitude", ("lon", "longitude")), find("latitude", ("lat", "latitude"))
+    lon, lat = ds[lon_name], ds[lat_name]
+    if lon.ndim != 2 or lon.dims != lat.dims:
+        raise WavechainError(f"{source}: {lon_name}, {lat_name}: expected 2-D node coordinates on the same two "
+                             f"dimensions, got {lon.dims} and {lat.dims}")
+    out = {"lon": np.asarray(lon.values, float), "lat": np.asarray(lat.values, float)}
+    if min(out["lon"].shape) < 3:
+        raise WavechainError(f"{source}: {lon_name}: expected at least 3 x 3 nodes, got {out['lon'].shape}")
+    if not (np.isfinite(out["lon"]).all() and np.isfinite(out["lat"]).all()):
+        raise WavechainError(f"{source}: {lon_name}, {lat_name}: every node needs finite coordinates (mark land "
+                             "nodes with mask = 0, not with missing coordinates)")
+    out["lon"] = (out["lon"] + 180.0) % 360.0 - 180.0
+    for key, names, sign in (("mask", ("mask",), 1.0), ("depth", ("depth", "elevation"), 1.0)):
+        name = next((n for n in names if n in ds.variables), None)
+        if name is None:
+            out[key] = None
+            continue
+        var = ds[name]
+        if var.dims != lon.dims:
+            raise WavechainError(f"{source}: {name}: expected the node dimensions {lon.dims}, got {var.dims}")
+        values = np.asarray(var.values, float)
+        out[key] = (np.nan_to_num(values, nan=0.0) > 0.5) if key == "mask" else (-values if name == "elevation"
+                                                                                 else values)
+    # handedness of the first cell, from local east/north components
+    c = np.cos(np.deg2rad(out["lat"][0, 0]))
+    di = np.array([(out["lon"][0, 1] - out["lon"][0, 0]) * c, out["lat"][0, 1] - out["lat"][0, 0]])
+    dj = np.array([(out["lon"][1, 0] - out["lon"][0, 0]) * c, out["lat"][1, 0] - out["lat"][0, 0]])
+    out["flipped"] = bool(di[0] * dj[1] - di[1] * dj[0] < 0)
+    if out["flipped"]:
+        log.info("%s: node j runs clockwise of i; flipped along j for a right-handed grid", source)
+        for key in ("lon", "lat", "mask", "depth"):
+            if out[key] is not None:
+                out[key] = out[key][::-1].copy()
+    log.info("%s: curvilinear grid %d x %d nodes%s%s", source, out["lon"].shape[1], out["lon"].shape[0],
+             ", mask" if out["mask"] is not None else "", ", depth" if out["depth"] is not None else "")
+    return out
+
+
 # ----------------------------------------------------------------------------------------
 # Coverage checks and the xarray edge
 # ----------------------------------------------------------------------------------------

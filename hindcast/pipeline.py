@@ -100,6 +100,11 @@ def _grid(case: Case):
     else:
         anchor = (0.5 * (r.lon_min + r.lon_max), 0.5 * (r.lat_min + r.lat_max))
     box = (r.lon_min, r.lon_max, r.lat_min, r.lat_max)
+    if spec.kind == "curvilinear":
+        if spec.node_on:
+            log.warning("[grid] node_on = %r: a curvilinear grid's nodes come from its file; the output points "
+                        "take their nearest wet node", spec.node_on)
+        return forcing.open_grid_file(case.files.grid)
     if spec.kind == "spherical":
         return buoys.lonlat_through_point(anchor[0], anchor[1], box, spec.dlon, spec.dlat)
     return buoys.grid_through_point(anchor[0], anchor[1], spec.projection, box, spec.dx, spec.dy)
@@ -109,6 +114,8 @@ def _spacing(case: Case) -> str:
     g = case.grid
     if g.kind == "spherical":
         return f"[grid] dlon = {g.dlon:g} deg, dlat = {g.dlat:g} deg"
+    if g.kind == "curvilinear":
+        return f"the grid of [files] grid ({Path(case.files.grid).name})"
     return f"[grid] dx = {g.dx:g} m, dy = {g.dy:g} m"
 
 
@@ -150,10 +157,15 @@ def build(case: Case) -> Setup:
     if nx < 3 or ny < 3:
         raise ConfigError(f"{_spacing(case)}: only {nx} x {ny} nodes fit the region; expected at least 3 x 3")
     beyond = _NodesBeyondRegion(case, nodes)
-    bathy = forcing.open_bathymetry(case.files.bathymetry)
-    with beyond:
-        depth = forcing.depth_on_grid(bathy, nodes["lon"], nodes["lat"], method=case.grid.depth)
+    if nodes.get("depth") is not None:
+        depth = nodes["depth"]  # the grid file's own depth, as SWAN reads a depth on its nodes
+    else:
+        bathy = forcing.open_bathymetry(case.files.bathymetry)
+        with beyond:
+            depth = forcing.depth_on_grid(bathy, nodes["lon"], nodes["lat"], method=case.grid.depth)
     depth = np.where(depth > case.grid.min_depth, depth, np.minimum(depth, 0.0))
+    if nodes.get("mask") is not None:
+        depth = np.where(nodes["mask"], depth, np.minimum(depth, 0.0))
     metrics = SPHERICAL_METRICS_CRS if case.grid.kind == "spherical" else case.grid.projection
     grid = Grid.from_lonlat(nodes["lon"], nodes["lat"], depth, crs=metrics)
     spectral = SpectralGrid(case.spectral.fmin, case.spectral.fmax, case.spectral.nfreq, case.spectral.ndir)
@@ -185,7 +197,7 @@ def build(case: Case) -> Setup:
             f"{cfl:.3g} > [numerics] max_cfl = {case.numerics.max_cfl:g}; the propagation scheme is implicit and "
             f"unconditionally stable, so this is its accuracy limit: use timestep <= "
             f"{per.timestep * case.numerics.max_cfl / cfl:.4g} s, a coarser grid or a larger max_cfl")
-    where = "spherical" if case.grid.kind == "spherical" else case.grid.projection
+    where = "spherical" if case.grid.kind == "spherical" else f"{case.grid.kind}, {case.grid.projection}"
     log.info("grid %d x %d nodes, %s (%s), %d wet; spectral %d x %d; Courant %.2f (max_cfl %g)",
              nx, ny, _spacing(case), where, int(grid.wet.sum()), spectral.nfreq, spectral.ndir, cfl,
              case.numerics.max_cfl)

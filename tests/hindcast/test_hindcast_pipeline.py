@@ -502,3 +502,66 @@ def test_a_projected_grid_beyond_the_inputs_is_explained():
         build(load_case(SAMPLE, wide))
     assert "\n" not in str(info.value)
     build(load_case(SAMPLE, {**wide, **SPHERICAL}))  # the same box as a lon/lat grid fits the inputs
+
+
+def _curvilinear_script():
+    import importlib.util
+
+    path = SAMPLE.parents[1] / "make_curvilinear_grid.py"
+    spec = importlib.util.spec_from_file_location("make_curvilinear_grid", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_a_smoothly_warped_curvilinear_grid_gives_the_regular_grids_buoy_hs(tmp_path):
+    # the reduced sample's regular 8 km grid, its nodes moved by the odd stretch of
+    # data/make_curvilinear_grid.py (cells 1.2 times smaller at the buoy, 1.33 larger at the
+    # edges; edges and the buoy's node fixed), read back as [grid] kind = "curvilinear"
+    script = _curvilinear_script()
+    grid_file = script.write(tmp_path / "warped.nc", script.warped_nodes(dx=8000.0, a=0.2))
+    hs = {}
+    for name, extra in (("regular", []),
+                        ("curvilinear", ["--set", 'grid.kind="curvilinear"', "--set", f'files.grid="{grid_file}"'])):
+        out = tmp_path / name
+        assert main(["hindcast", str(SAMPLE), "--out", str(out), *REDUCED, *extra]) == 0
+        with xr.open_dataset(out / "points.nc") as points:
+            hs[name] = points.hs.isel(site=0).values
+        with xr.open_dataset(out / "fields.nc") as fields:
+            assert fields.lon.dims == ("y", "x") and fields.lon.attrs.get("standard_name") == "longitude"
+    np.testing.assert_allclose(hs["curvilinear"][6:], hs["regular"][6:], rtol=0.02)
+
+
+def test_the_sample_curvilinear_grid_is_what_its_script_writes(tmp_path):
+    script = _curvilinear_script()
+    fresh = script.main(tmp_path / "grid.nc")
+    with xr.open_dataset(SAMPLE.parent / "curvilinear_grid.nc") as shipped, xr.open_dataset(fresh) as made:
+        xr.testing.assert_allclose(shipped, made, rtol=0, atol=1e-12)
+
+
+@pytest.mark.parametrize("content, message", [
+    ({"lon": (("y",), [1.0, 2.0, 3.0])}, "expected 2-D node coordinates"),
+    ({"longitude": (("y", "x"), np.zeros((3, 3)))}, "no node latitude"),
+    ({"lon": (("y", "x"), np.full((3, 3), np.nan)), "lat": (("y", "x"), np.zeros((3, 3)))}, "finite coordinates"),
+])
+def test_bad_curvilinear_grid_files_are_named(tmp_path, content, message):
+    from hindcast.forcing import open_grid_file
+
+    if "lat" not in content and "longitude" not in content:
+        content = {**content, "lat": (("x",), [1.0, 2.0, 3.0])}
+    path = tmp_path / "grid.nc"
+    xr.Dataset(content).to_netcdf(path)
+    with pytest.raises(WavechainError, match=message) as info:
+        open_grid_file(path)
+    assert str(path) in str(info.value)
+
+
+def test_a_left_handed_grid_file_is_flipped(tmp_path):
+    from hindcast.forcing import open_grid_file
+
+    lon, lat = np.meshgrid(np.linspace(12.0, 12.2, 4), np.linspace(37.2, 37.0, 3))  # latitude falls along j
+    path = tmp_path / "grid.nc"
+    xr.Dataset({"lon": (("j", "i"), lon), "lat": (("j", "i"), lat), "mask": (("j", "i"), np.ones((3, 4)))}
+               ).to_netcdf(path)
+    got = open_grid_file(path)
+    assert got["flipped"] and np.all(np.diff(got["lat"][:, 0]) > 0) and got["mask"].all()
