@@ -29,20 +29,61 @@ def _check(ds, table, tol=0.10):
     assert np.all(np.abs(tp_err) <= tol), f"Tp errors {np.round(tp_err, 3)}"
 
 
-@needs_tables
-def test_half_plane_growth_u20_matches_swan_below_10_km():
-    table = _table("a_U20_sector", 10)
-    ds = fetch_limited(20.0, 5000.0, table.fetch_km.values, sector=(-90, 90), friction=False, max_hours=24)
-    _check(ds, table)
+#: The default suite's subset of the SWAN 41.51 tables: short fetches, 24 h at SWAN's 30 min,
+#: with our Hs (m) and Tp (s) at each fetch as this code gives them (2026-12-17), within 4.2 %
+#: of SWAN's Hs and 0.7 % of its TPS. They guard the physics against drift: the SWAN bound
+#: (10 %) is the physics criterion, but a 10 % change of Cds, lambda or Cnl4 moves Hs by only
+#: 0.1-3.8 % and Tp by 0.1-1.3 % here, so a second bound holds each value within GUARD of its
+#: recorded one; `test_a_ten_percent_change_of_a_dia_or_whitecapping_constant_is_caught`
+#: shows that it catches each of those changes. A change that is meant to move these numbers
+#: records the new values and says why in its commit.
+RECORDED = {
+    "a_U20_sector": dict(u10=20.0, depth=5000.0, sector=(-90, 90), friction=False, max_km=10,
+                         hs=[0.6983, 0.9508, 1.4354, 1.951], tp=[2.7572, 3.2141, 3.9607, 4.7675]),
+    "a_U10_sector": dict(u10=10.0, depth=5000.0, sector=(-90, 90), friction=False, max_km=10,
+                         hs=[0.2923, 0.3882, 0.5669, 0.7471], tp=[1.9696, 2.2372, 2.7155, 3.2579]),
+    "c_U20_d5_fric": dict(u10=20.0, depth=5.0, sector=None, friction=True, max_km=20,
+                          hs=[0.6802, 0.9027, 1.2666, 1.561, 1.688], tp=[2.6836, 3.0519, 3.6409, 4.3511, 4.8835]),
+}
+GUARD = 0.005  # relative; the recorded values carry 4 decimals (<= 0.02 % rounding)
+
+
+def _subset_run(name, **physics):
+    c = RECORDED[name]
+    table = _table(name, c["max_km"])
+    ds = fetch_limited(c["u10"], c["depth"], table.fetch_km.values, sector=c["sector"], friction=c["friction"],
+                       max_hours=24, **physics)
+    return ds, table
+
+
+def _drift(ds, name):
+    c = RECORDED[name]
+    return max(np.max(np.abs(ds.hs.values / c["hs"] - 1.0)), np.max(np.abs(ds.tp.values / c["tp"] - 1.0)))
 
 
 @needs_tables
-def test_depth_limited_growth_5_m_with_friction_matches_swan():
-    table = _table("c_U20_d5_fric", 20)
-    ds = fetch_limited(20.0, 5.0, table.fetch_km.values, friction=True, max_hours=24)
+@pytest.mark.parametrize("name", list(RECORDED))
+def test_swan_subset_within_10_percent_and_on_its_recorded_values(name):
+    ds, table = _subset_run(name)
     _check(ds, table)
-    # depth-limited: Hs/d about 0.34 at 5 m
-    assert ds.hs.values[-1] / 5.0 == pytest.approx(0.34, abs=0.03)
+    assert _drift(ds, name) <= GUARD, (np.round(ds.hs.values, 4), np.round(ds.tp.values, 4))
+    if name == "c_U20_d5_fric":
+        # depth-limited: Hs/d about 0.34 at 5 m
+        assert ds.hs.values[-1] / 5.0 == pytest.approx(0.34, abs=0.03)
+
+
+@needs_tables
+@pytest.mark.parametrize("change", ["cds*1.1", "cds*0.9", "lambda_*1.1", "lambda_*0.9", "cnl4*1.1", "cnl4*0.9"])
+def test_a_ten_percent_change_of_a_dia_or_whitecapping_constant_is_caught(change):
+    from hindcast.sources import DIA, Komen1984Whitecapping
+
+    key, factor = change.split("*")
+    if key == "cds":
+        physics = {"whitecapping": Komen1984Whitecapping(cds=Komen1984Whitecapping().cds * float(factor))}
+    else:
+        physics = {"quadruplets": DIA(**{key: getattr(DIA(), key) * float(factor)})}
+    drifts = [_drift(_subset_run(name, **physics)[0], name) for name in RECORDED]
+    assert max(drifts) > GUARD, drifts
 
 
 def test_duration_limited_growth_is_monotone_and_bounded():
