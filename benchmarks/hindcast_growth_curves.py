@@ -41,6 +41,18 @@ CASES = {
     "c_U20_d5_fric": dict(u10=20.0, depth=5.0, dx_km=0.5, dt=1800.0, max_hours=72.0, sector=None, friction=True),
     "c_U20_d5_nofric": dict(u10=20.0, depth=5.0, dx_km=0.5, dt=1800.0, max_hours=72.0, sector=None, friction=False),
 }
+#: the GEN3 WESTHUYSEN tables: the same set-ups as their KOMEN namesakes, another physics package
+CASES.update({f"westh_{name}": dict(CASES[name]) for name in
+              ("a_U10_sector", "a_U20_sector", "a_U10_deep_96h", "a_U20_deep_96h", "c_U20_d20_fric")})
+
+
+def physics_of(name: str) -> dict:
+    """The source-term slots a table's package replaces (none for the KOMEN tables)."""
+    if name.startswith("westh_"):
+        from hindcast.sources import Westhuysen2007, Yan1987
+
+        return {"wind": Yan1987(), "whitecapping": Westhuysen2007()}
+    return {}
 
 
 def reference(name: str) -> pd.DataFrame:
@@ -50,7 +62,8 @@ def reference(name: str) -> pd.DataFrame:
 def compared_rows(name: str, table: pd.DataFrame) -> np.ndarray:
     """Rows the issue-3 criteria apply to: full-circle deep tables from 20 km on (the
     half-plane tables stand in below 20 km), every row otherwise."""
-    if name.startswith("a_") and not name.endswith("sector"):
+    base = name.removeprefix("westh_")
+    if base.startswith("a_") and not base.endswith("sector"):
         return table.fetch_km.values >= 20.0
     return np.ones(len(table), bool)
 
@@ -64,7 +77,7 @@ def kahma_calkoen_hs(u10, fetch_km, g=9.81):
 def run_case(name: str, **overrides):
     from hindcast.idealised import fetch_limited
 
-    args = dict(CASES[name])
+    args = {**CASES[name], **physics_of(name)}
     args.update(overrides)
     table = reference(name)
     t0 = time.perf_counter()
@@ -91,6 +104,7 @@ def draw(results: dict):
     groups = {
         "deep": ["a_U10_deep_96h", "a_U20_deep_96h", "a_U10_sector", "a_U20_sector", "b_U10_full", "b_U20_full"],
         "depth_limited": ["c_U20_d20_fric", "c_U20_d20_nofric", "c_U20_d5_fric", "c_U20_d5_nofric"],
+        "westhuysen": [n for n in CASES if n.startswith("westh_")],
     }
     written = []
     for group, names in groups.items():

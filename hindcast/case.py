@@ -26,7 +26,9 @@ grid anchored at the region centre), depth ("sample"|"mean"), min_depth (m).
 (s), output_interval (s), restart_interval (s; default 6 h). ``[boundary]`` source ("parametric": JONSWAP
 from ERA5 wave parameters | "spectra": point spectra read by wavespectra ``read_<reader>`` |
 "none"), reader, gamma, dspr (deg), land_fill ("nearest"), sides. ``[physics]`` the source
-terms (names from :data:`hindcast.sources.REGISTRY`, or "none"): SWAN 41.51's GEN3 KOMEN set,
+terms (names from :data:`hindcast.sources.REGISTRY`, or "none"): SWAN 41.51's GEN3 KOMEN set
+(``wind = "komen"``, ``whitecapping = "komen"``; GEN3 WESTHUYSEN is ``wind = "yan"``,
+``whitecapping = "westhuysen"``),
 with two defaults that are not SWAN's: ``linear_growth = true`` (SWAN adds the Cavaleri &
 Malanotte-Rizzoli term only with ``GEN3 ... AGROW``) and ``rho_air = 1.225`` kg/m3 (the ISA
 sea-level value; SWAN uses 1.28); ``rho_water`` 1025 kg/m3 as SWAN. SWAN's exact set is
@@ -256,6 +258,10 @@ class PhysicsConfig:
             choice(f"[physics] {slot}", getattr(self, slot), _term_names(slot))
         if self.triads:
             raise ConfigError("[physics] triads: triad interactions are not implemented; set triads = false")
+        if self.whitecapping == "westhuysen" and self.wind not in ("yan", "none"):
+            raise ConfigError(f"[physics] whitecapping = 'westhuysen' needs wind = 'yan' (SWAN GEN3 WESTHUYSEN: "
+                              f"the saturation-based whitecapping was fitted with that input), "
+                              f"got wind = {self.wind!r}")
         if self.initial not in ("default", "zero"):
             raise ConfigError(f"[physics] initial: expected 'default' (SWAN INITIAL DEFAULT, local-wind "
                               f"JONSWAP) or 'zero', got {self.initial!r}")

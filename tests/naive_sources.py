@@ -96,6 +96,45 @@ def whitecapping(e, sigma, k, dtheta, cds=2.36e-5, stpm=3.02e-3, power=2.0, delt
     return s_out, d_out
 
 
+def wind_yan(e, sigma, theta, k, u10, wind_dir, coef=(0.04, 5.52e-3, 5.2e-5, -3.02e-4)):
+    """Yan (1987) / van der Westhuysen (2007) beta E, bin by bin; returns (S, D) lists."""
+    cd = 1.2875e-3 if u10 < 7.5 else (0.8 + 0.065 * u10) * 1e-3
+    ustar = math.sqrt(cd) * u10
+    d, e_, f, h = coef
+    s_out, d_out = [], []
+    for i, s in enumerate(sigma):
+        x = ustar * k[i] / s
+        srow, drow = [], []
+        for j, t in enumerate(theta):
+            b = max(0.0, (d * x * x + e_ * x + f) * math.cos(t - wind_dir) + h) * s
+            srow.append(b * e[i][j])
+            drow.append(b)
+        s_out.append(srow)
+        d_out.append(drow)
+    return s_out, d_out
+
+
+def whitecapping_westhuysen(e, sigma, k, cg, dtheta, depth, u10, g=9.81, cds=5.0e-5, br=1.75e-3,
+                            cds_komen=3.0e-5, stpm=3.02e-3):
+    """van der Westhuysen et al. (2007) as SWAN 41.51 (README of the reference tables)."""
+    cd = 1.2875e-3 if u10 < 7.5 else (0.8 + 0.065 * u10) * 1e-3
+    ustar = math.sqrt(cd) * u10
+    m0, m1, m_1, e_rk = moments(e, sigma, k, dtheta)
+    kt = (m0 / e_rk) ** 2
+    st = m0 / m_1
+    komen = cds_komen * ((kt * math.sqrt(m0)) ** 2 / stpm) ** 2 * st
+    s_out, d_out = [], []
+    for i in range(len(sigma)):
+        b = cg[i] * k[i] ** 3 * sum(e[i]) * dtheta
+        p = 3.0 + math.tanh(25.76 * (ustar * k[i] / sigma[i] - 0.1))
+        fbr = 0.5 * (1.0 + math.tanh(10.0 * (math.sqrt(b / br) - 1.0)))
+        brk = cds * (b / br) ** (p / 2) * math.tanh(k[i] * depth) ** ((2 - p) / 4) * math.sqrt(g * k[i])
+        rate = fbr * brk + (1 - fbr) * komen * k[i] / kt
+        s_out.append([-rate * v for v in e[i]])
+        d_out.append([-rate] * len(e[i]))
+    return s_out, d_out
+
+
 def friction(e, sigma, k, depth, cb=0.038, g=9.81):
     s_out = []
     for i in range(len(sigma)):

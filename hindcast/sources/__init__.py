@@ -38,6 +38,8 @@ slot            class                       reference
 wind            :class:`Komen1984`          Snyder et al. 1981; Komen et al. 1984; Wu 1982
                                             drag; Cavaleri & Malanotte-Rizzoli 1981 (opt.)
 whitecapping    :class:`Komen1984Whitecapping`  Komen et al. 1984, SWAN delta = 1
+wind            :class:`Yan1987`            Yan 1987 as refitted by van der Westhuysen (2007)
+whitecapping    :class:`Westhuysen2007`     van der Westhuysen, Zijlema & Battjes 2007
 quadruplets     :class:`DIA`                Hasselmann et al. 1985, SWAN shallow scaling
 breaking        :class:`BattjesJanssen1978` Battjes & Janssen 1978, SWAN FRABRE
 friction        :class:`JonswapFriction`    Hasselmann et al. 1973, C_b = 0.038
@@ -61,8 +63,8 @@ from hindcast.sources.limiter import ActionLimiter, limit_change, maximum_change
 from hindcast.sources.quadruplets import DIA, dia_geometry
 from hindcast.sources.state import SourceState, check_arrays, make_state
 from hindcast.sources.tail import TAIL_POWER
-from hindcast.sources.whitecapping import Komen1984Whitecapping
-from hindcast.sources.wind import Komen1984, friction_velocity, wu_drag
+from hindcast.sources.whitecapping import Komen1984Whitecapping, Westhuysen2007
+from hindcast.sources.wind import Komen1984, Yan1987, friction_velocity, wu_drag
 from wavebase.errors import ConfigError
 
 __all__ = [
@@ -70,6 +72,8 @@ __all__ = [
     "SourceTerms",
     "REGISTRY",
     "Komen1984",
+    "Yan1987",
+    "Westhuysen2007",
     "Komen1984Whitecapping",
     "DIA",
     "BattjesJanssen1978",
@@ -89,8 +93,8 @@ __all__ = [
 
 #: TOML names of the terms per slot, used by the config layer.
 REGISTRY: dict[str, dict[str, type]] = {
-    "wind": {"komen": Komen1984},
-    "whitecapping": {"komen": Komen1984Whitecapping},
+    "wind": {"komen": Komen1984, "yan": Yan1987},
+    "whitecapping": {"komen": Komen1984Whitecapping, "westhuysen": Westhuysen2007},
     "quadruplets": {"dia": DIA},
     "breaking": {"battjes_janssen": BattjesJanssen1978},
     "friction": {"jonswap": JonswapFriction},
@@ -117,8 +121,8 @@ class SourceTerms:
         If a slot holds an object of the wrong class.
     """
 
-    wind: Komen1984 | None = None
-    whitecapping: Komen1984Whitecapping | None = None
+    wind: Komen1984 | Yan1987 | None = None
+    whitecapping: Komen1984Whitecapping | Westhuysen2007 | None = None
     quadruplets: DIA | None = None
     breaking: BattjesJanssen1978 | None = None
     friction: JonswapFriction | None = None
@@ -131,6 +135,18 @@ class SourceTerms:
             if value is not None and not isinstance(value, allowed):
                 names = ", ".join(c.__name__ for c in allowed)
                 raise ConfigError(f"SourceTerms.{slot}: expected None or one of {names}, got {type(value).__name__}")
+        if isinstance(self.whitecapping, Westhuysen2007) and not isinstance(self.wind, (Yan1987, type(None))):
+            # as SWAN (swanmain: "Activate wind option Yan (1987)"): the saturation-based
+            # whitecapping was calibrated with that input only
+            raise ConfigError(f"SourceTerms.whitecapping: Westhuysen2007 needs the Yan1987 wind input "
+                              f"([physics] wind = 'yan'), got {type(self.wind).__name__}")
+
+    @classmethod
+    def _check_slots(cls, who: str, overrides: dict) -> None:
+        names = {f.name for f in fields(cls)}
+        unknown = set(overrides) - names
+        if unknown:
+            raise ConfigError(f"SourceTerms.{who}: unknown slot(s) {sorted(unknown)}; valid: {sorted(names)}")
 
     @classmethod
     def swan_gen3_komen(cls, **overrides) -> SourceTerms:
@@ -146,10 +162,7 @@ class SourceTerms:
         ConfigError
             For an unknown slot name.
         """
-        names = {f.name for f in fields(cls)}
-        unknown = set(overrides) - names
-        if unknown:
-            raise ConfigError(f"SourceTerms.swan_gen3_komen: unknown slot(s) {sorted(unknown)}; valid: {sorted(names)}")
+        cls._check_slots("swan_gen3_komen", overrides)
         base = cls(
             wind=Komen1984(),
             whitecapping=Komen1984Whitecapping(),
@@ -159,6 +172,21 @@ class SourceTerms:
             limiter=ActionLimiter(),
         )
         return replace(base, **overrides)
+
+    @classmethod
+    def swan_gen3_westhuysen(cls, **overrides) -> SourceTerms:
+        """SWAN 41.51 ``GEN3 WESTHUYSEN`` (Yan wind input refitted by van der Westhuysen, the
+        saturation-based whitecapping of van der Westhuysen et al. 2007) with the rest of
+        :meth:`swan_gen3_komen`: DIA, Battjes-Janssen, JONSWAP friction, the limiter.
+        ``overrides`` replace slots.
+
+        Raises
+        ------
+        ConfigError
+            For an unknown slot name.
+        """
+        cls._check_slots("swan_gen3_westhuysen", overrides)
+        return cls.swan_gen3_komen(**{"wind": Yan1987(), "whitecapping": Westhuysen2007(), **overrides})
 
     @property
     def active(self) -> tuple:

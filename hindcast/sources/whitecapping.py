@@ -17,6 +17,7 @@ The diagonal is ``-Gamma sigma~ k / k~`` (SWAN treats it implicitly with Gamma f
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numba
@@ -25,20 +26,29 @@ import numpy as np
 from hindcast.sources._integrals import node_moments
 from hindcast.sources.state import SourceState, SourceTermBase, check_arrays
 from hindcast.sources.tail import TAIL_POWER
+from hindcast.sources.wind import friction_velocity
 
-__all__ = ["Komen1984Whitecapping"]
+__all__ = ["Komen1984Whitecapping", "Westhuysen2007"]
+
+
+@numba.njit(cache=True)
+def _wam_means(e, sigma, dsigma, dtheta, k, tail_power):
+    """(k~, sigma~, s~^2) of one node's spectrum, the WAM means of the module docstring (tail
+    included); all zero for an empty spectrum."""
+    m0, m1, m_1, e_rk = node_moments(e, sigma, dsigma, dtheta, k, tail_power)
+    if m0 <= 0.0 or m_1 <= 0.0 or e_rk <= 0.0:
+        return 0.0, 0.0, 0.0
+    kmean = (m0 / e_rk) ** 2
+    return kmean, m0 / m_1, kmean * kmean * m0
 
 
 @numba.njit(parallel=True, cache=True)
 def _whitecapping_kernel(energy, sigma, dsigma, dtheta, k, cds, stpm, power, delta, tail_power, source, diagonal):
     nnode, nfreq, ndir = energy.shape
     for n in numba.prange(nnode):
-        m0, m1, m_1, e_rk = node_moments(energy[n], sigma, dsigma, dtheta, k[n], tail_power)
-        if m0 <= 0.0 or m_1 <= 0.0 or e_rk <= 0.0:
+        kmean, smean, steepness2 = _wam_means(energy[n], sigma, dsigma, dtheta, k[n], tail_power)
+        if kmean <= 0.0:
             continue
-        kmean = (m0 / e_rk) ** 2
-        smean = m0 / m_1
-        steepness2 = kmean * kmean * m0
         gamma = cds * (steepness2 / stpm) ** power * smean
         for i in range(nfreq):
             ratio = k[n, i] / kmean
@@ -91,4 +101,97 @@ class Komen1984Whitecapping(SourceTermBase):
         _whitecapping_kernel(
             energy, state.sigma, state.dsigma, float(state.dtheta), state.k, float(self.cds), float(self.stpm),
             float(self.power), float(self.delta), float(self.tail_power), source, diagonal,
+        )
+
+
+@numba.njit(parallel=True, cache=True)
+def _westhuysen_kernel(energy, sigma, dsigma, dtheta, k, cg, depth, u10, g, cds_break, br, cds_komen, stpm,
+                       tail_power, source, diagonal):
+    nnode, nfreq, ndir = energy.shape
+    for n in numba.prange(nnode):
+        kmean, smean, steepness2 = _wam_means(energy[n], sigma, dsigma, dtheta, k[n], tail_power)
+        if kmean <= 0.0:
+            continue
+        # the non-breaking (swell) part: Komen, power 4 on the steepness ratio, delta 0
+        komen = cds_komen * (steepness2 / stpm) ** 2 * smean
+        ustar = friction_velocity(u10[n])
+        for i in range(nfreq):
+            kk = k[n, i]
+            row = 0.0
+            for j in range(ndir):
+                row += energy[n, i, j]
+            saturation = cg[n, i] * kk * kk * kk * row * dtheta / br  # B(k) / B_r
+            if saturation <= 0.0:
+                continue
+            power = 3.0 + math.tanh(25.76 * (ustar * kk / sigma[i] - 0.1))
+            weight = 0.5 * (1.0 + math.tanh(10.0 * (math.sqrt(saturation) - 1.0)))
+            kd = min(kk * depth[n], 20.0)
+            breaking = (cds_break * saturation ** (0.5 * power) * math.tanh(kd) ** ((2.0 - power) / 4.0)
+                        * math.sqrt(g * kk))
+            rate = weight * breaking + (1.0 - weight) * komen * kk / kmean
+            for j in range(ndir):
+                source[n, i, j] -= rate * energy[n, i, j]
+                diagonal[n, i, j] -= rate
+
+
+@dataclass(frozen=True)
+class Westhuysen2007(SourceTermBase):
+    """Saturation-based whitecapping of van der Westhuysen, Zijlema & Battjes (2007) as in
+    SWAN 41.51 (``GEN3 WESTHUYSEN``, ``WCAPPING AB``; swancom2 SWCAP, option 7).
+
+    A weighted sum of a breaking part, active where the saturation ``B(k) = c_g k^3 E(sigma)``
+    (direction-integrated, ``E(sigma) = int E dtheta``) exceeds its threshold B_r, and a
+    Komen-type non-breaking part for the swell (van der Westhuysen et al. 2007, eqs. 6-10):
+
+        S_wc = -[f_br C'_ds (B/B_r)^(p/2) (tanh kd)^((2-p)/4) sqrt(g k)
+                 + (1 - f_br) C_ds (s~/s_PM)^4 sigma~ k/k~] E,
+        p = 3 + tanh(25.76 (u*/c - 0.1)),   f_br = (1 + tanh(10 (sqrt(B/B_r) - 1))) / 2,
+
+    with s~, k~, sigma~ the WAM means of :class:`Komen1984Whitecapping` (tail included).
+    Checks: for strongly forced waves p -> 4 and in deep water the breaking rate is
+    C'_ds (B/B_r)^2 sqrt(g k), for swell (u*/c -> 0) p -> 2 and the depth factor -> 1; below
+    saturation (B << B_r) only the Komen part is left, with delta = 0 and C_ds = 3.0e-5.
+    The diagonal is the rate itself (frozen B, SWAN's linearisation). Pair it with
+    :class:`~hindcast.sources.wind.Yan1987` (SWAN refuses it with another wind input, and so
+    does :class:`~hindcast.sources.SourceTerms`).
+
+    Parameters
+    ----------
+    cds : float
+        C'_ds of the breaking part (-), default 5.0e-5 (SWAN ``cds2``). Key ``cds``.
+    br : float
+        Saturation threshold B_r (-), default 1.75e-3 (SWAN ``br``). Key ``br``.
+    cds_komen : float
+        C_ds of the non-breaking part (-), default 3.0e-5 (hard-wired in SWAN 41.51).
+    stpm : float
+        s_PM^2 of the non-breaking part (-), default 3.02e-3.
+    tail_power : float
+        Power of the diagnostic tail in the mean quantities, default 4.
+
+    Raises
+    ------
+    ConfigError
+        For a negative coefficient or a non-positive threshold.
+    """
+
+    cds: float = 5.0e-5
+    br: float = 1.75e-3
+    cds_komen: float = 3.0e-5
+    stpm: float = 3.02e-3
+    tail_power: float = TAIL_POWER
+
+    def __post_init__(self):
+        self._require("cds", self.cds >= 0.0, "a coefficient >= 0")
+        self._require("br", self.br > 0.0, "a positive saturation threshold")
+        self._require("cds_komen", self.cds_komen >= 0.0, "a coefficient >= 0")
+        self._require("stpm", self.stpm > 0.0, "a positive squared PM steepness")
+        self._require("tail_power", self.tail_power > 2.0, "a tail power > 2")
+
+    def accumulate(self, energy: np.ndarray, state: SourceState, source: np.ndarray, diagonal: np.ndarray) -> None:
+        """Add the whitecapping source and diagonal into ``source`` and ``diagonal`` in place."""
+        check_arrays(energy, state, source, diagonal)
+        _westhuysen_kernel(
+            energy, state.sigma, state.dsigma, float(state.dtheta), state.k, state.cg, state.depth, state.u10,
+            float(state.g), float(self.cds), float(self.br), float(self.cds_komen), float(self.stpm),
+            float(self.tail_power), source, diagonal,
         )

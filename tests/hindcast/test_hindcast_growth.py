@@ -29,61 +29,43 @@ def _check(ds, table, tol=0.10):
     assert np.all(np.abs(tp_err) <= tol), f"Tp errors {np.round(tp_err, 3)}"
 
 
-#: The default suite's subset of the SWAN 41.51 tables: short fetches, 24 h at SWAN's 30 min,
-#: with our Hs (m) and Tp (s) at each fetch as this code gives them (2026-12-17), within 4.2 %
-#: of SWAN's Hs and 0.7 % of its TPS. They guard the physics against drift: the SWAN bound
-#: (10 %) is the physics criterion, but a 10 % change of Cds, lambda or Cnl4 moves Hs by only
-#: 0.1-3.8 % and Tp by 0.1-1.3 % here, so a second bound holds each value within GUARD of its
-#: recorded one; `test_a_ten_percent_change_of_a_dia_or_whitecapping_constant_is_caught`
-#: shows that it catches each of those changes. A change that is meant to move these numbers
-#: records the new values and says why in its commit.
-RECORDED = {
-    "a_U20_sector": dict(u10=20.0, depth=5000.0, sector=(-90, 90), friction=False, max_km=10,
-                         hs=[0.6983, 0.9508, 1.4354, 1.951], tp=[2.7572, 3.2141, 3.9607, 4.7675]),
-    "a_U10_sector": dict(u10=10.0, depth=5000.0, sector=(-90, 90), friction=False, max_km=10,
-                         hs=[0.2923, 0.3882, 0.5669, 0.7471], tp=[1.9696, 2.2372, 2.7155, 3.2579]),
-    "c_U20_d5_fric": dict(u10=20.0, depth=5.0, sector=None, friction=True, max_km=20,
-                          hs=[0.6802, 0.9027, 1.2666, 1.561, 1.688], tp=[2.6836, 3.0519, 3.6409, 4.3511, 4.8835]),
+#: The default suite's subset of the SWAN 41.51 tables (GEN3 KOMEN, and GEN3 WESTHUYSEN for
+#: the ``westh_`` ones): short fetches, 24 h at SWAN's 30 min. Our largest differences from
+#: SWAN there are 4.2 % in Hs (a_U10_sector, 1 km) and 1.3 % in Tp. The bound is 6 %, not
+#: tighter: these short-fetch states are sensitive to round-off through the DIA (a 1e-15
+#: relative change of U10 moves Hs by up to 0.4 % and Tp by up to 0.5 % after 24 h, and 1e-12
+#: by up to 0.8 % and 1.5 %; with the quadruplets off the spread is nil), which is as large as
+#: what a 10 % change of Cnl4 does (0.1-1.1 %), so no bound on these runs can catch that
+#: without failing on a harmless reordering of sums.
+SUBSET = {
+    "a_U20_sector": dict(u10=20.0, depth=5000.0, sector=(-90, 90), friction=False, max_km=10),
+    "a_U10_sector": dict(u10=10.0, depth=5000.0, sector=(-90, 90), friction=False, max_km=10),
+    "c_U20_d5_fric": dict(u10=20.0, depth=5.0, sector=None, friction=True, max_km=20),
+    "westh_a_U20_sector": dict(u10=20.0, depth=5000.0, sector=(-90, 90), friction=False, max_km=10),
+    "westh_c_U20_d20_fric": dict(u10=20.0, depth=20.0, sector=None, friction=True, max_km=20),
 }
-GUARD = 0.005  # relative; the recorded values carry 4 decimals (<= 0.02 % rounding)
 
 
-def _subset_run(name, **physics):
-    c = RECORDED[name]
-    table = _table(name, c["max_km"])
-    ds = fetch_limited(c["u10"], c["depth"], table.fetch_km.values, sector=c["sector"], friction=c["friction"],
-                       max_hours=24, **physics)
-    return ds, table
+def _package(name):
+    """The slots a GEN3 WESTHUYSEN table replaces."""
+    if not name.startswith("westh_"):
+        return {}
+    from hindcast.sources import Westhuysen2007, Yan1987
 
-
-def _drift(ds, name):
-    c = RECORDED[name]
-    return max(np.max(np.abs(ds.hs.values / c["hs"] - 1.0)), np.max(np.abs(ds.tp.values / c["tp"] - 1.0)))
+    return {"wind": Yan1987(), "whitecapping": Westhuysen2007()}
 
 
 @needs_tables
-@pytest.mark.parametrize("name", list(RECORDED))
-def test_swan_subset_within_10_percent_and_on_its_recorded_values(name):
-    ds, table = _subset_run(name)
-    _check(ds, table)
-    assert _drift(ds, name) <= GUARD, (np.round(ds.hs.values, 4), np.round(ds.tp.values, 4))
+@pytest.mark.parametrize("name", list(SUBSET))
+def test_swan_subset_within_6_percent(name):
+    c = SUBSET[name]
+    table = _table(name, c["max_km"])
+    ds = fetch_limited(c["u10"], c["depth"], table.fetch_km.values, sector=c["sector"], friction=c["friction"],
+                       max_hours=24, **_package(name))
+    _check(ds, table, tol=0.06)
     if name == "c_U20_d5_fric":
         # depth-limited: Hs/d about 0.34 at 5 m
         assert ds.hs.values[-1] / 5.0 == pytest.approx(0.34, abs=0.03)
-
-
-@needs_tables
-@pytest.mark.parametrize("change", ["cds*1.1", "cds*0.9", "lambda_*1.1", "lambda_*0.9", "cnl4*1.1", "cnl4*0.9"])
-def test_a_ten_percent_change_of_a_dia_or_whitecapping_constant_is_caught(change):
-    from hindcast.sources import DIA, Komen1984Whitecapping
-
-    key, factor = change.split("*")
-    if key == "cds":
-        physics = {"whitecapping": Komen1984Whitecapping(cds=Komen1984Whitecapping().cds * float(factor))}
-    else:
-        physics = {"quadruplets": DIA(**{key: getattr(DIA(), key) * float(factor)})}
-    drifts = [_drift(_subset_run(name, **physics)[0], name) for name in RECORDED]
-    assert max(drifts) > GUARD, drifts
 
 
 def test_duration_limited_growth_is_monotone_and_bounded():
@@ -125,6 +107,8 @@ def _growth_module():
 @pytest.mark.parametrize("name", [
     "a_U10_deep_96h", "a_U20_deep_96h", "a_U10_sector", "a_U20_sector", "b_U10_full", "b_U20_full",
     "c_U20_d20_fric", "c_U20_d20_nofric", "c_U20_d5_fric", "c_U20_d5_nofric",
+    "westh_a_U10_sector", "westh_a_U20_sector", "westh_a_U10_deep_96h", "westh_a_U20_deep_96h",
+    "westh_c_U20_d20_fric",
 ])
 def test_full_swan_tables(name):
     mod = _growth_module()

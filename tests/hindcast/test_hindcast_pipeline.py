@@ -565,3 +565,16 @@ def test_a_left_handed_grid_file_is_flipped(tmp_path):
                ).to_netcdf(path)
     got = open_grid_file(path)
     assert got["flipped"] and np.all(np.diff(got["lat"][:, 0]) > 0) and got["mask"].all()
+
+
+def test_the_sample_storm_runs_with_the_westhuysen_package(tmp_path, reduced_run):
+    out = tmp_path / "westh"
+    westh = ["--set", 'physics.wind="yan"', "--set", 'physics.whitecapping="westhuysen"']
+    assert main(["hindcast", str(SAMPLE), "--out", str(out), *REDUCED, *westh]) == 0
+    with xr.open_dataset(out / "points.nc") as w, xr.open_dataset(reduced_run / "points.nc") as k:
+        hs_w, hs_k = w.hs.isel(site=0).values, k.hs.isel(site=0).values
+    assert np.all(np.isfinite(hs_w)) and hs_w[-1] > 0.5
+    # another package, the same storm: within a quarter of Komen's Hs at the buoy (in the
+    # SWAN tables the two differ by up to 15 %)
+    np.testing.assert_allclose(hs_w[6:], hs_k[6:], rtol=0.25)
+    assert not np.allclose(hs_w[6:], hs_k[6:], rtol=1e-3)

@@ -13,6 +13,9 @@ from hindcast.sources import (
     JonswapFriction,
     Komen1984,
     Komen1984Whitecapping,
+    SourceTerms,
+    Westhuysen2007,
+    Yan1987,
     fraction_of_breaking,
     limit_change,
     make_state,
@@ -126,6 +129,62 @@ def test_wind_kernel_matches_naive_random():
         )
         np.testing.assert_allclose(source[n], s_ref, rtol=1e-11, atol=1e-300)
         np.testing.assert_allclose(diag[n], d_ref, rtol=1e-11, atol=1e-300)
+
+
+def test_yan_wind_input_matches_naive_and_its_limits():
+    rng = np.random.default_rng(2)
+    energy, state = random_nodes(rng)
+    source, diag = Yan1987()(energy, state)
+    for n in range(energy.shape[0]):
+        s_ref, d_ref = naive.wind_yan(energy[n].tolist(), state.sigma, state.theta, state.k[n], state.u10[n],
+                                      state.wind_dir[n])
+        np.testing.assert_allclose(source[n], s_ref, rtol=1e-11, atol=1e-300)
+        np.testing.assert_allclose(diag[n], d_ref, rtol=1e-11, atol=1e-300)
+    # a light air (0.5 m/s, x < 0.013 on this grid): (D x^2 + E x + F) cos + H < 0 for every
+    # direction, so no growth; the density ratio does not enter
+    assert not Yan1987()(*one_node(u10=0.5))[0].any()
+    energy, state = one_node(u10=15.0)
+    heavy = make_state(SIGMA, THETA, [5000.0], 15.0, 0.0, rho_air=1.28)
+    np.testing.assert_array_equal(Yan1987()(energy, state)[1], Yan1987()(energy, heavy)[1])
+    # strongly forced (x = u*/c large): the rate grows as D x^2 sigma, Plant's (1982) form
+    i = SIGMA.size - 1
+    ustar = math.sqrt((0.8 + 0.065 * 15.0) * 1e-3) * 15.0
+    x = ustar * state.k[0, i] / SIGMA[i]
+    rate = Yan1987()(energy, state)[1][0, i, 0] / SIGMA[i]
+    assert rate == pytest.approx(0.04 * x * x + 5.52e-3 * x + 5.2e-5 - 3.02e-4, rel=1e-12)
+
+
+def test_westhuysen_whitecapping_matches_naive_and_its_two_parts():
+    rng = np.random.default_rng(4)
+    energy, state = random_nodes(rng)
+    source, diag = Westhuysen2007()(energy, state)
+    for n in range(energy.shape[0]):
+        s_ref, d_ref = naive.whitecapping_westhuysen(energy[n].tolist(), state.sigma, state.k[n], state.cg[n],
+                                                     state.dtheta, state.depth[n], state.u10[n])
+        np.testing.assert_allclose(source[n], s_ref, rtol=1e-10, atol=1e-300)
+        np.testing.assert_allclose(diag[n], d_ref, rtol=1e-10, atol=1e-300)
+    # far below saturation only the Komen part is left (C_ds 3.0e-5, delta 0, power 4)
+    weak, state = one_node(hs=0.05, tp=10.0, u10=2.0)
+    _, d_weak = Westhuysen2007()(weak, state)
+    _, d_komen = Komen1984Whitecapping(cds=3.0e-5, delta=0.0)(weak, state)
+    peak = int(np.argmax(weak[0].sum(axis=1)))
+    assert d_weak[0, peak, 0] == pytest.approx(d_komen[0, peak, 0], rel=1e-6)
+    # the saturation-based part scales with (B/B_r)^(p/2): doubling E at a saturated,
+    # strongly forced high frequency (p -> 4) multiplies the breaking rate by about 2^2
+    strong, state = one_node(hs=3.0, tp=6.0, u10=25.0)
+    i = SIGMA.size - 1
+    r1 = Westhuysen2007(cds_komen=0.0)(strong, state)[1][0, i, 0]
+    r2 = Westhuysen2007(cds_komen=0.0)(np.ascontiguousarray(2.0 * strong), state)[1][0, i, 0]
+    assert r2 / r1 == pytest.approx(4.0, rel=0.02)
+
+
+def test_westhuysen_whitecapping_needs_the_yan_input():
+    from wavebase.errors import ConfigError
+
+    with pytest.raises(ConfigError, match="Westhuysen2007 needs the Yan1987 wind input"):
+        SourceTerms(wind=Komen1984(), whitecapping=Westhuysen2007())
+    terms = SourceTerms.swan_gen3_westhuysen()
+    assert isinstance(terms.wind, Yan1987) and isinstance(terms.whitecapping, Westhuysen2007)
 
 
 # --- whitecapping ----------------------------------------------------------------------
