@@ -23,7 +23,7 @@ import time
 import numpy as np
 
 
-def build(hours: float):
+def build(hours: float, physics: str = "komen"):
     from hindcast.grid import Grid
     from hindcast.model import Model, Wind
     from hindcast.sources import SourceTerms
@@ -35,14 +35,15 @@ def build(hours: float):
     spectral = SpectralGrid(0.04, 1.0, 30, 36)
     times = np.array([0.0, hours * 3600.0])
     wind = Wind(np.array([[5.0], [15.0]]), np.array([[270.0], [270.0]]), times=times)
-    return Model(grid, spectral, physics=SourceTerms.swan_gen3_komen(), wind=wind)
+    terms = SourceTerms.swan_gen3_westhuysen() if physics == "westhuysen" else SourceTerms.swan_gen3_komen()
+    return Model(grid, spectral, physics=terms, wind=wind)
 
 
-def run(hours: float, dt: float, show_progress: bool = True, refraction: str = "coupled"):
+def run(hours: float, dt: float, show_progress: bool = True, refraction: str = "coupled", physics: str = "komen"):
     from hindcast.model import Simulation
     from hindcast.parameters import integral_parameters
 
-    model = build(hours)
+    model = build(hours) if physics == "komen" else build(hours, physics)
     # older commits (A/B through PYTHONPATH) had no choice: they ran the fractional step
     kwargs = {} if refraction == "default" else {"coupled": refraction == "coupled"}
     sim = Simulation(model, dt, start="2026-01-01", **kwargs)
@@ -64,22 +65,25 @@ def main(argv=None):
     parser.add_argument("--refraction", choices=("coupled", "fractional", "default"), default="coupled",
                         help="refraction inside the sweeps (SWAN's, the default), as a fractional step, or "
                              "whatever the code under test does by default (for older commits)")
+    parser.add_argument("--physics", choices=("komen", "westhuysen"), default="komen",
+                        help="source-term package: SWAN GEN3 KOMEN (default) or GEN3 WESTHUYSEN")
     args = parser.parse_args(argv)
     import numba
 
-    model, wall, nsteps, hs = run(args.hours, args.dt, refraction=args.refraction)
+    model, wall, nsteps, hs = run(args.hours, args.dt, refraction=args.refraction, physics=args.physics)
     nbins = model.spectral.nfreq * model.spectral.ndir
     updates = model.grid.nnode * nbins * nsteps
     print(f"machine: {os.cpu_count()} cores, numba threads {numba.get_num_threads()}")
     print(f"case: {model.grid.nx} x {model.grid.ny} nodes, {model.spectral.ndir} x {model.spectral.nfreq} bins, "
-          f"{args.hours:g} h at dt = {args.dt:g} s ({nsteps} steps), refraction {args.refraction}")
+          f"{args.hours:g} h at dt = {args.dt:g} s ({nsteps} steps), refraction {args.refraction}, "
+          f"physics {args.physics}")
     print(f"wall: {wall:.1f} s  ({wall / nsteps:.3f} s per step)")
     print(f"throughput: {updates / wall:.3e} node*bin*step updates per second")
     print(f"SWAN 41.51 reference: 530 s for 24 h (3.7 s per 10-min step); scaled to this run "
           f"{530.0 * args.hours / 24.0 * 600.0 / args.dt:.0f} s")
     print(f"hs: mean {np.mean(hs):.3f} m, max {np.max(hs):.3f} m")
     if args.half_dt:
-        _, wall2, _, hs2 = run(args.hours, args.dt / 2, refraction=args.refraction)
+        _, wall2, _, hs2 = run(args.hours, args.dt / 2, refraction=args.refraction, physics=args.physics)
         diff = np.max(np.abs(hs - hs2) / np.maximum(hs2, 1e-6))
         print(f"dt/2 run: {wall2:.1f} s; largest relative Hs difference {100 * diff:.2f} %")
 

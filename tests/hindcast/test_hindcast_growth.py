@@ -30,20 +30,31 @@ def _check(ds, table, tol=0.10):
 
 
 #: The default suite's subset of the SWAN 41.51 tables (GEN3 KOMEN, and GEN3 WESTHUYSEN for
-#: the ``westh_`` ones): short fetches, 24 h at SWAN's 30 min. Our largest differences from
-#: SWAN there are 4.2 % in Hs (a_U10_sector, 1 km) and 1.3 % in Tp. The bound is 6 %, not
-#: tighter: these short-fetch states are sensitive to round-off through the DIA (a 1e-15
-#: relative change of U10 moves Hs by up to 0.4 % and Tp by up to 0.5 % after 24 h, and 1e-12
-#: by up to 0.8 % and 1.5 %; with the quadruplets off the spread is nil), which is as large as
-#: what a 10 % change of Cnl4 does (0.1-1.1 %), so no bound on these runs can catch that
-#: without failing on a harmless reordering of sums.
+#: the ``westh_`` ones): short fetches, 24 h at SWAN's 30 min. With the default physics our
+#: largest differences from SWAN there are 4.2 % in Hs (a_U10_sector, 1 km) and 1.3 % in Tp;
+#: the bound is 6 %. These runs are sensitive to round-off through the DIA's default
+#: (Patankar) diagonal: a 1e-15 relative change of U10 moves Hs by up to 0.4 % and Tp by up
+#: to 0.5 % after 24 h, 1e-12 by 0.8 % and 1.5 % (the perturbation grows about twofold a step
+#: until the limiter bounds it), as much as a 10 % change of Cnl4 does. With the DIA's
+#: Jacobian diagonal the same runs settle (1e-12 stays 3e-12) within 4.3 % of SWAN, so the
+#: drift guard below runs them that way: each Hs and Tp within GUARD of ``hs``, ``tp``, the
+#: values this code gives (2026-12-17). `test_a_ten_percent_change_of_a_source_constant_is_caught`
+#: shows that a 10 % change of Cds, lambda or Cnl4 either way moves some value by 1.5-4.8 %.
+#: A change meant to move these numbers records the new values and says why in its commit.
 SUBSET = {
-    "a_U20_sector": dict(u10=20.0, depth=5000.0, sector=(-90, 90), friction=False, max_km=10),
-    "a_U10_sector": dict(u10=10.0, depth=5000.0, sector=(-90, 90), friction=False, max_km=10),
-    "c_U20_d5_fric": dict(u10=20.0, depth=5.0, sector=None, friction=True, max_km=20),
-    "westh_a_U20_sector": dict(u10=20.0, depth=5000.0, sector=(-90, 90), friction=False, max_km=10),
-    "westh_c_U20_d20_fric": dict(u10=20.0, depth=20.0, sector=None, friction=True, max_km=20),
+    "a_U20_sector": dict(u10=20.0, depth=5000.0, sector=(-90, 90), friction=False, max_km=10,
+                         hs=[0.6953, 0.9468, 1.4254, 1.9366], tp=[2.7582, 3.22, 3.9588, 4.7608]),
+    "a_U10_sector": dict(u10=10.0, depth=5000.0, sector=(-90, 90), friction=False, max_km=10,
+                         hs=[0.2918, 0.3865, 0.5613, 0.737], tp=[1.97, 2.2304, 2.7119, 3.2497]),
+    "c_U20_d5_fric": dict(u10=20.0, depth=5.0, sector=None, friction=True, max_km=20,
+                          hs=[0.6789, 0.8977, 1.2535, 1.5426, 1.6793], tp=[2.6792, 3.0439, 3.641, 4.3556, 4.9003]),
+    "westh_a_U20_sector": dict(u10=20.0, depth=5000.0, sector=(-90, 90), friction=False, max_km=10,
+                               hs=[0.8906, 1.0934, 1.4232, 1.8123], tp=[3.1762, 3.5264, 4.1941, 4.7798]),
+    "westh_c_U20_d20_fric": dict(u10=20.0, depth=20.0, sector=None, friction=True, max_km=20,
+                                 hs=[0.8816, 1.0848, 1.4242, 1.7939, 2.3147],
+                                 tp=[3.1698, 3.5485, 4.1872, 4.7489, 5.5426]),
 }
+GUARD = 0.005  # relative; the recorded values carry 4 decimals (<= 0.02 % rounding)
 
 
 def _package(name):
@@ -55,17 +66,59 @@ def _package(name):
     return {"wind": Yan1987(), "whitecapping": Westhuysen2007()}
 
 
-@needs_tables
-@pytest.mark.parametrize("name", list(SUBSET))
-def test_swan_subset_within_6_percent(name):
+def _subset_run(name, **physics):
     c = SUBSET[name]
     table = _table(name, c["max_km"])
     ds = fetch_limited(c["u10"], c["depth"], table.fetch_km.values, sector=c["sector"], friction=c["friction"],
-                       max_hours=24, **_package(name))
+                       max_hours=24, **{**_package(name), **physics})
+    return ds, table
+
+
+def _settled(**physics):
+    """The drift guard's physics: the DIA with its Jacobian diagonal unless given."""
+    from hindcast.sources import DIA
+
+    return {"quadruplets": DIA(implicit="jacobian"), **physics}
+
+
+def _drift(ds, name):
+    c = SUBSET[name]
+    return max(np.max(np.abs(ds.hs.values / c["hs"] - 1.0)), np.max(np.abs(ds.tp.values / c["tp"] - 1.0)))
+
+
+@needs_tables
+@pytest.mark.parametrize("name", list(SUBSET))
+def test_swan_subset_within_6_percent(name):
+    ds, table = _subset_run(name)
     _check(ds, table, tol=0.06)
     if name == "c_U20_d5_fric":
         # depth-limited: Hs/d about 0.34 at 5 m
         assert ds.hs.values[-1] / 5.0 == pytest.approx(0.34, abs=0.03)
+
+
+@needs_tables
+@pytest.mark.parametrize("name", list(SUBSET))
+def test_swan_subset_stays_on_its_recorded_values(name):
+    ds, table = _subset_run(name, **_settled())
+    _check(ds, table, tol=0.06)
+    assert _drift(ds, name) <= GUARD, (np.round(ds.hs.values, 4), np.round(ds.tp.values, 4))
+
+
+@needs_tables
+@pytest.mark.parametrize("change", ["cds*1.1", "cds*0.9", "lambda_*1.1", "lambda_*0.9", "cnl4*1.1", "cnl4*0.9"])
+def test_a_ten_percent_change_of_a_source_constant_is_caught(change):
+    from hindcast.sources import DIA, Komen1984Whitecapping, Westhuysen2007
+
+    key, factor = change.split("*")
+    drifts = []
+    for name in SUBSET:
+        if key == "cds":
+            term = Westhuysen2007 if name.startswith("westh_") else Komen1984Whitecapping
+            physics = _settled(whitecapping=term(cds=term().cds * float(factor)))
+        else:
+            physics = _settled(quadruplets=DIA(implicit="jacobian", **{key: getattr(DIA(), key) * float(factor)}))
+        drifts.append(_drift(_subset_run(name, **physics)[0], name))
+    assert max(drifts) > 2 * GUARD, drifts
 
 
 def test_duration_limited_growth_is_monotone_and_bounded():
