@@ -110,6 +110,12 @@ def _grid(case: Case):
     return buoys.grid_through_point(anchor[0], anchor[1], spec.projection, box, spec.dx, spec.dy)
 
 
+def grid_nodes(case: Case) -> dict:
+    """The grid nodes of a case, before any input is read: ``{"lon", "lat"}`` (deg, [ny, nx]),
+    as :func:`build` makes them (also for estimates of a run's size)."""
+    return _grid(case)
+
+
 def _spacing(case: Case) -> str:
     g = case.grid
     if g.kind == "spherical":

@@ -437,6 +437,62 @@ STAGE_FUNCTIONS = {"hindcast": stage_hindcast, "compare": stage_compare, "sea_st
                    "signal": stage_signal, "sph": stage_sph, "report": stage_report}
 
 
+# ------------------------------------------------------------------------ estimates
+#: Throughputs behind the chain's time estimates, on 2 threads (BENCHMARKS.md, 2026-12-17):
+#: hindcast node*bin*step updates per second (2.2-2.3e7 measured) and SPH particle-steps per
+#: second (1.3-1.6e6 measured on the shared VM); they scale with the thread count.
+HINDCAST_RATE = 2.0e7
+SPH_RATE = 1.4e6
+#: The short stages (compare, sea state, signal, report): seconds each.
+QUICK_STAGE_S = 5.0
+#: The SPH stage before the sea state is known: the sample chain's deck flume at the
+#: template's 0.025 m took about 3 minutes; the cost goes as dx^-3 (particles dx^-2, steps dx^-1).
+SPH_PRIOR_S, SPH_PRIOR_DX = 180.0, 0.025
+
+
+def _thread_factor() -> float:
+    import numba
+
+    return max(numba.get_num_threads(), 1) / 2.0
+
+
+def estimate_stage(name: str, chain: Chain, run_dir: Path) -> float:
+    """Expected wall time (s) of stage ``name``, from its own work measure: the hindcast's
+    node*bin*step updates; the SPH flume's particle-steps, from the deck flume of
+    ``04_signal`` once it exists (particles from tank and depth, steps from t_end and the
+    acoustic step), else a prior scaled by dx^-3; a fixed few seconds for the other stages.
+    An estimate only: the bars of the stages show their own rate and ETA."""
+    try:
+        if name == "hindcast":
+            from hindcast.pipeline import grid_nodes
+
+            case = _hindcast_case(chain)
+            nodes = grid_nodes(case)["lon"].size
+            updates = nodes * case.spectral.nfreq * case.spectral.ndir * case.period.nsteps
+            return updates / (HINDCAST_RATE * _thread_factor())
+        if name == "sph":
+            return _sph_estimate(chain, run_dir) * (3.0 if chain.sph.convergence else 1.0)
+    except (WavechainError, ValueError, OSError, KeyError):
+        pass  # the stage itself will say what is wrong; the estimate falls back
+    return SPH_PRIOR_S if name == "sph" else QUICK_STAGE_S
+
+
+def _sph_estimate(chain: Chain, run_dir: Path) -> float:
+    dx = _sph_dx(chain)
+    sig_dir = Path(run_dir) / FOLDERS["signal"]
+    if not (sig_dir / "design.toml").is_file() or not (sig_dir / "signal.nc").is_file():
+        return SPH_PRIOR_S * (SPH_PRIOR_DX / dx) ** 3 / _thread_factor()
+    from sph.build import sound_speed
+
+    case = _deck_flume(chain, load_toml(sig_dir / "design.toml"), (sig_dir / "signal.nc").resolve())
+    with xr.open_dataset(sig_dir / "signal.nc") as signal:
+        c0 = sound_speed(case, signal.load())
+    fluid = case.tank.length * case.water.depth / dx**2
+    walls = case.tank.layers * (case.tank.length + 2.0 * case.tank.height) / dx
+    steps = case.time.t_end * (c0 * 1.1) / (case.time.cfl * case.particles.h_factor * dx)
+    return (fluid + walls) * steps / (SPH_RATE * _thread_factor())
+
+
 # the chain-file tables each stage reads (the seed of [chain] goes with the signal)
 STAGE_TABLES = {"hindcast": ("hindcast",), "compare": (), "sea_state": ("sea_state",),
                 "signal": ("scale", "signal", "seed"), "sph": ("deck", "sph"), "report": ()}
@@ -479,6 +535,10 @@ def _check_kept_stages(chain: Chain, run_dir: Path, first: str) -> None:
                 name = "[chain] seed" if table == "seed" else f"[{table}]"
                 raise ConfigError(f"--from {first}: {name} differs from the one in {recorded}, which made the "
                                   f"kept stage {stage}; rerun --from {stage} (or restore {name})")
+
+
+def _minutes(seconds: float) -> str:
+    return f"{seconds:.0f} s" if seconds < 90 else f"{seconds / 60:.0f} min"
 
 
 def run_chain(chain: Chain, run_dir, first: str = "hindcast", last: str = "report", show_progress: bool = True,
@@ -525,11 +585,21 @@ def run_chain(chain: Chain, run_dir, first: str = "hindcast", last: str = "repor
     from wavebase.progress import progress
 
     done = {}
-    bar = progress(i1 - i0 + 1, "chain", unit="stage") if show_progress else None
+    pending = list(STAGES[i0:i1 + 1])
+    estimates = {name: estimate_stage(name, chain, run_dir) for name in pending} if show_progress else {}
+    # a bar over estimated seconds: its rate calibrates the estimates on the stages done
+    bar = progress(float(sum(estimates.values())), "chain", unit="est-s",
+                   bar_format="{desc}{percentage:3.0f}%|{bar}| [{elapsed}<{remaining}{postfix}]"
+                   ) if show_progress else None
     try:
-        for name in STAGES[i0:i1 + 1]:
+        for name in pending:
             if bar is not None:
+                if name == "sph":  # now that the sea state and the signal are known
+                    estimates[name] = estimate_stage(name, chain, run_dir)
+                    bar.total = bar.n + sum(estimates[n] for n in pending[pending.index(name):])
+                left = sum(estimates[n] for n in pending[pending.index(name):])
                 bar.set_description(f"chain: {name}")
+                bar.set_postfix_str(f"this stage ~{_minutes(estimates[name])}, left ~{_minutes(left)} (est.)")
             t0 = _time.perf_counter()
             try:
                 more = {"resume": True} if resume and name == first and name in RESUMABLE_STAGES else {}
@@ -552,7 +622,7 @@ def run_chain(chain: Chain, run_dir, first: str = "hindcast", last: str = "repor
                 else:
                     echo(line)
             if bar is not None:
-                bar.update(1)
+                bar.update(estimates[name])
     finally:
         if bar is not None:
             bar.close()

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 import shutil
+import time
 from pathlib import Path
 
 import numpy as np
@@ -340,3 +341,39 @@ def test_chain_resolution_study_gives_each_load_its_band(tiny_run, tmp_path):
     assert set(bands["series"]) >= {"fx_deck", "fz_deck"} and "gci_percent" in bands
     with pytest.raises(ConfigError, match="convergence"):
         load_chain(chain, {"sph.convergence": 2})
+
+
+def test_stage_estimates_come_from_each_stages_work(tiny_run, tmp_path):
+    # the chain's ETA adds these: the hindcast's node*bin*step updates, the flume's
+    # particle-steps once the signal exists (a dx^-3 prior before), a few seconds otherwise
+    from hindcast.pipeline import grid_nodes
+    from wavechain.chain import (
+        HINDCAST_RATE,
+        QUICK_STAGE_S,
+        SPH_PRIOR_DX,
+        SPH_PRIOR_S,
+        _hindcast_case,
+        _thread_factor,
+        estimate_stage,
+    )
+
+    chain_path, run = tiny_run
+    chain = load_chain(chain_path)
+    case = _hindcast_case(chain)
+    updates = grid_nodes(case)["lon"].size * case.spectral.nfreq * case.spectral.ndir * case.period.nsteps
+    assert estimate_stage("hindcast", chain, run) == pytest.approx(updates / (HINDCAST_RATE * _thread_factor()))
+    assert estimate_stage("compare", chain, run) == QUICK_STAGE_S
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    prior = estimate_stage("sph", chain, empty)
+    assert prior == pytest.approx(SPH_PRIOR_S * (SPH_PRIOR_DX / 0.05) ** 3 / _thread_factor())
+    informed = estimate_stage("sph", chain, run)
+    assert informed > 0 and informed != prior
+    # within a factor of 5 of the flume's own time on this machine (a rerun of the stage)
+    again = tmp_path / "again"
+    shutil.copytree(run, again)
+    t0 = time.perf_counter()
+    run_chain(chain, again, first="sph", last="sph", show_progress=False, echo=None)
+    wall = time.perf_counter() - t0
+    print(f"sph stage: estimated {informed:.2f} s, took {wall:.2f} s")
+    assert 0.2 * wall < informed < 5.0 * wall
