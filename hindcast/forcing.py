@@ -26,6 +26,7 @@ import numpy as np
 import xarray as xr
 from scipy import ndimage
 
+from wavebase import units
 from wavebase.errors import WavechainError
 
 log = logging.getLogger(__name__)
@@ -156,9 +157,26 @@ def normalise_era5(ds: xr.Dataset, variables, optional=(), member: int = 0,
         if np.any(np.diff(ds["time"].values) == np.timedelta64(0, "ns")):
             raise WavechainError(f"{source}: duplicated times in {time}")
     for name in keep:
-        ds[name].attrs["units"] = UNITS.get(name, ds[name].attrs.get("units", ""))
+        if name in UNITS:
+            ds[name] = in_units(ds[name], UNITS[name], source, name)
     ds.attrs.update(source=source, conventions_note="normalised by hindcast.forcing")
     return ds
+
+
+def in_units(da: xr.DataArray, needed: str, source: str, name: str) -> xr.DataArray:
+    """``da`` in the unit ``needed``: its ``units`` attribute is read with pint
+    (:mod:`wavebase.units`; none = ``needed``) and the values converted, so a wind in knots
+    or a height in feet is used in SI; a unit of another dimension is refused naming the file
+    and variable. The attributes are kept, ``units`` set to ``needed``."""
+    found = da.attrs.get("units")
+    scale, offset = units.conversion(found, needed, source, name)
+    attrs = dict(da.attrs)
+    if (scale, offset) != (1.0, 0.0):
+        log.info("%s: %s converted from %s to %s", source, name, found, needed)
+        da = da * scale + offset
+        attrs["units_in_file"] = str(found)
+    attrs["units"] = needed
+    return da.assign_attrs(attrs)
 
 
 def open_era5_wind(path: str | Path, chunks=None, member: int = 0,
@@ -188,12 +206,17 @@ def open_bathymetry(path: str | Path, chunks=None, datum: str | None = None) -> 
     """
     source = str(path)
     ds = open_dataset(path, chunks)
-    if "elevation" in ds.data_vars:
-        depth = -ds["elevation"]
-        layout = "elevation (m, positive up; land > 0)"
-    elif "DEPTH" in ds.data_vars:
-        depth = ds["DEPTH"]
-        layout = "DEPTH (m, positive down; old EMODnet tile)"
+    if "elevation" in ds.data_vars or "DEPTH" in ds.data_vars:
+        name = "elevation" if "elevation" in ds.data_vars else "DEPTH"
+        # the CF attribute "positive" says which way the file counts; without it, elevation
+        # counts up (EMODnet, GEBCO) and DEPTH down (old EMODnet tiles)
+        positive = str(ds[name].attrs.get("positive", "up" if name == "elevation" else "down")).lower()
+        if positive not in ("up", "down"):
+            raise WavechainError(f"{source}: {name} has positive = {positive!r}; expected 'up' or 'down' (CF)")
+        value = in_units(ds[name], "m", source, name)
+        depth = -value if positive == "up" else value
+        layout = (f"{name} (m, positive {positive}"
+                  + ("; land > 0)" if positive == "up" else "; old EMODnet tile)" if name == "DEPTH" else ")"))
     else:
         raise WavechainError(f"{source}: no bathymetry variable; expected 'elevation' (EMODnet, "
                              f"GEBCO) or 'DEPTH' (old EMODnet tiles), found {', '.join(map(str, ds.data_vars))}")

@@ -445,3 +445,65 @@ def test_wind_beyond_80_m_s_is_refused_with_time_and_place(tmp_path):
                r"\(1 value\(s\) in all\); expected at most 80")
     with pytest.raises(WavechainError, match=message):
         forcing.wind_on_grid(wind, np.array([[10.5]]), np.array([[37.5]]), T0, T0 + np.timedelta64(2, "h"))
+
+
+@pytest.mark.parametrize("file_units, factor", [("knots", 0.514444), ("km/h", 1.0 / 3.6), ("m/s", 1.0),
+                                                ("m s-1", 1.0), (None, 1.0)])
+def test_wind_units_are_honoured_through_pint(tmp_path, file_units, factor):
+    ds = era5_dataset(np.arange(0.0, 2.01, 0.5), np.arange(43.0, 45.01, 0.5), np.arange(0, 3))
+    base = ds["u10"].values.copy()
+    for name in ("u10", "v10"):
+        if file_units is None:
+            del ds[name].attrs["units"]
+        else:
+            ds[name].attrs["units"] = file_units
+    path = tmp_path / "wind.nc"
+    ds.to_netcdf(path)
+    got = forcing.open_era5_wind(path)
+    np.testing.assert_allclose(got["u10"].values, base * factor, rtol=1e-5)
+    assert got["u10"].attrs["units"] == "m s-1"
+
+
+@pytest.mark.parametrize("variable, file_units, message", [
+    ("u10", "K", r"u10 has units 'K': not a quantity in m s-1"),
+    ("u10", "furlongs per fortnight x", "cannot be read as a unit"),
+])
+def test_wind_in_a_unit_of_another_kind_is_refused(tmp_path, variable, file_units, message):
+    ds = era5_dataset(np.arange(0.0, 2.01, 0.5), np.arange(43.0, 45.01, 0.5), np.arange(0, 3))
+    ds[variable].attrs["units"] = file_units
+    path = tmp_path / "wind.nc"
+    ds.to_netcdf(path)
+    with pytest.raises(WavechainError, match=message) as info:
+        forcing.open_era5_wind(path)
+    assert str(path) in str(info.value) and "\n" not in str(info.value)
+
+
+def test_wave_heights_in_feet_and_directions_in_radians_are_converted(tmp_path):
+    path = tmp_path / "waves.nc"
+    era5_waves_file(path)
+    with xr.open_dataset(path) as raw:
+        ds = raw.load()
+    si = boundary_forcing.open_era5_waves(path)
+    ds["swh"] = (ds["swh"] / 0.3048).assign_attrs(units="ft")
+    ds["mwd"] = np.deg2rad(ds["mwd"]).assign_attrs(units="radian")
+    other = tmp_path / "waves_ft.nc"
+    ds.to_netcdf(other)
+    got = boundary_forcing.open_era5_waves(other)
+    np.testing.assert_allclose(got["hs"].values, si["hs"].values, rtol=1e-5, equal_nan=True)
+    np.testing.assert_allclose(got["dir"].values, si["dir"].values, rtol=1e-5, equal_nan=True)
+
+
+@pytest.mark.parametrize("name, positive, sign", [("elevation", "down", 1.0), ("DEPTH", "up", -1.0),
+                                                  ("elevation", None, -1.0), ("DEPTH", None, 1.0)])
+def test_bathymetry_sign_follows_the_cf_positive_attribute(tmp_path, name, positive, sign):
+    lon, lat = np.arange(0.0, 1.01, 0.25), np.arange(40.0, 41.01, 0.25)
+    values = np.full((lat.size, lon.size), 30.0)
+    attrs = {"units": "m"} if positive is None else {"units": "m", "positive": positive}
+    path = tmp_path / "dtm.nc"
+    xr.Dataset({name: (("lat", "lon"), values, attrs)}, coords={"lat": lat, "lon": lon}).to_netcdf(path)
+    depth = forcing.open_bathymetry(path)["depth"].values
+    np.testing.assert_allclose(depth, sign * 30.0)
+    # and a depth in feet is read in metres
+    xr.Dataset({name: (("lat", "lon"), values / 0.3048, {**attrs, "units": "ft"})},
+               coords={"lat": lat, "lon": lon}).to_netcdf(tmp_path / "dtm_ft.nc")
+    np.testing.assert_allclose(forcing.open_bathymetry(tmp_path / "dtm_ft.nc")["depth"].values, sign * 30.0)
