@@ -9,7 +9,8 @@ dropped (NaN in the frame) and counted, never used.
 Layouts (docs/conventions.md):
 
 * Copernicus Marine in-situ netCDF: ``TIME``, ``VHM0``, ``VTPK``, ``VTM02``, ``VTM10``,
-  ``VMDR``, QC flags ``<VAR>_QC`` (OceanSITES/Copernicus scale: 0 no QC, 1 good, 2
+  ``VMDR`` (``VAVH`` for the height and ``VTZA`` for Tm02 where the spectral ones are
+  absent), QC flags ``<VAR>_QC`` (OceanSITES/Copernicus scale: 0 no QC, 1 good, 2
   probably good, 3 bad but correctable, 4 bad, 5 changed, 7 nominal, 8 interpolated,
   9 missing). Flags 1 and 2 are kept by default.
 * NDBC standard meteorological text: ``#YY MM DD hh mm ... WVHT DPD APD MWD ...``, with
@@ -34,6 +35,10 @@ log = logging.getLogger(__name__)
 
 COLUMNS = ("hs", "tp", "tm02", "dir")
 COPERNICUS = {"VHM0": "hs", "VTPK": "tp", "VTM02": "tm02", "VTM10": "tm10", "VMDR": "dir"}
+#: Zero-crossing variants read where the spectral variable is absent (logged): VAVH, the mean
+#: height of the highest third of the waves (H1/3, a few per cent below Hm0 in deep water,
+#: Forristall 1978), for hs; VTZA, the mean zero-crossing period (Tz ~ Tm02), for tm02.
+COPERNICUS_FALLBACK = {"VAVH": ("VHM0", "hs"), "VTZA": ("VTM02", "tm02")}
 NDBC = {"WVHT": "hs", "DPD": "tp", "APD": "tm02", "MWD": "dir"}
 NDBC_MISSING = {"WVHT": 99.0, "DPD": 99.0, "APD": 99.0, "MWD": 999.0}
 #: Physical range of each variable; values outside are dropped as "out of range".
@@ -121,7 +126,7 @@ def _finish(frame, site, lon, lat, depth, source, layout, dropped) -> BuoyRecord
 
 
 def _copernicus_level(da, source: str) -> dict:
-    """Index along each non-TIME dimension of VHM0 (``DEPTH``, ...): the level holding the
+    """Index along each non-TIME dimension of the height (``DEPTH``, ...): the level holding the
     most finite values (the first on a tie), so a file whose first ``DEPTH`` row is empty
     (several sensors, or a placeholder level) is read from the level that has the data."""
     values = np.asarray(da.values, float)
@@ -131,7 +136,7 @@ def _copernicus_level(da, source: str) -> dict:
     counts = np.isfinite(values).sum(axis=da.dims.index("TIME"))
     best = np.unravel_index(int(np.argmax(counts)), counts.shape)
     level = {d: int(k) for d, k in zip(others, best)}
-    log.info("%s: VHM0 has %s; reading level %s (%d finite values)", source,
+    log.info("%s: %s has %s; reading level %s (%d finite values)", source, da.name,
              ", ".join(f"{d}={da.sizes[d]}" for d in others), level, int(counts[best]))
     return level
 
@@ -154,9 +159,16 @@ def read_copernicus(path, keep_qc=(1, 2), site=None) -> BuoyRecord:
     with xr.open_dataset(path) as ds:
         if "TIME" not in ds.variables:
             raise WavechainError(f"{source}: no TIME variable; expected the Copernicus in-situ layout")
-        present = [v for v in COPERNICUS if v in ds.data_vars]
-        if "VHM0" not in present:
-            raise WavechainError(f"{source}: variable VHM0 missing; expected some of "
+        names = dict(COPERNICUS)
+        for var, (primary, column) in COPERNICUS_FALLBACK.items():
+            if primary not in ds.data_vars and var in ds.data_vars:
+                log.info("%s: no %s; %s read as %s (%s)", source, primary, var, column,
+                         "H1/3, zero-crossing" if column == "hs" else "Tz, zero-crossing")
+                names[var] = column
+        present = [v for v in names if v in ds.data_vars]
+        height = next((v for v in present if names[v] == "hs"), None)
+        if height is None:
+            raise WavechainError(f"{source}: no wave height; expected VHM0 (or VAVH), with some of "
                                  f"{', '.join(COPERNICUS)}, found {', '.join(map(str, ds.data_vars))}")
         time = pd.DatetimeIndex(ds["TIME"].values)
         dropped: Counter = Counter()
@@ -165,26 +177,26 @@ def read_copernicus(path, keep_qc=(1, 2), site=None) -> BuoyRecord:
             tqc = np.asarray(ds["TIME_QC"].values).ravel()
             row_ok = np.isin(tqc, keep_qc)
         columns = {}
-        level = _copernicus_level(ds["VHM0"], source)
+        level = _copernicus_level(ds[height], source)
         for var in present:
             da = ds[var]
             values = np.asarray(da.isel({d: level.get(d, 0) for d in da.dims if d != "TIME"}).values, float)
             missing = ~np.isfinite(values)
             if missing.any():
-                dropped[(COPERNICUS[var], "missing")] += int(missing.sum())
+                dropped[(names[var], "missing")] += int(missing.sum())
             if f"{var}_QC" in ds:
                 qc_da = ds[f"{var}_QC"]
                 qc = np.asarray(qc_da.isel({d: level.get(d, 0) for d in qc_da.dims if d != "TIME"}).values)
                 qc = np.where(np.isfinite(qc.astype(float)), qc.astype(float), 9).astype(int)
                 for flag in np.unique(qc[~missing & ~np.isin(qc, keep_qc)]):
-                    dropped[(COPERNICUS[var], f"QC flag {flag}")] += int((qc[~missing] == flag).sum())
+                    dropped[(names[var], f"QC flag {flag}")] += int((qc[~missing] == flag).sum())
                 values = np.where(np.isin(qc, keep_qc), values, np.nan)
             else:
                 log.info("%s: %s has no %s_QC; values used unflagged", source, var, var)
             n_time_bad = int((~row_ok & np.isfinite(values)).sum())
             if n_time_bad:
-                dropped[(COPERNICUS[var], "TIME_QC")] += n_time_bad
-            columns[COPERNICUS[var]] = np.where(row_ok, values, np.nan)
+                dropped[(names[var], "TIME_QC")] += n_time_bad
+            columns[names[var]] = np.where(row_ok, values, np.nan)
         lon = float(np.nanmedian(ds["LONGITUDE"].values)) if "LONGITUDE" in ds else np.nan
         lat = float(np.nanmedian(ds["LATITUDE"].values)) if "LATITUDE" in ds else np.nan
         depth = float(ds.attrs.get("bottom_depth", np.nan) or np.nan)

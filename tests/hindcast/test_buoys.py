@@ -74,8 +74,31 @@ def test_copernicus_missing_vhm0(tmp_path):
     path = copernicus_file(tmp_path / "c.nc")
     bad = tmp_path / "novhm0.nc"
     xr.open_dataset(path).drop_vars(["VHM0", "VHM0_QC"]).to_netcdf(bad)
-    with pytest.raises(WavechainError, match=r"novhm0\.nc: variable VHM0 missing"):
+    with pytest.raises(WavechainError, match=r"novhm0\.nc: no wave height; expected VHM0 \(or VAVH\)"):
         buoys.read_buoy(bad)
+
+
+def test_copernicus_vavh_and_vtza_stand_in_for_vhm0_and_vtm02(tmp_path, caplog):
+    # some Copernicus in-situ files carry only the zero-crossing statistics: H1/3 (VAVH) and
+    # Tz (VTZA); they are read as hs and tm02, with their QC flags, and the reader says so
+    path = copernicus_file(tmp_path / "c.nc", hs_qc=[1, 1, 4, 9, 1, 1, 1, 1])
+    with xr.open_dataset(path) as full:
+        ds = full.load()
+    only = ds.rename({"VHM0": "VAVH", "VHM0_QC": "VAVH_QC", "VTM02": "VTZA", "VTM02_QC": "VTZA_QC"})
+    zc = tmp_path / "MO_TS_zero_crossing.nc"
+    only.to_netcdf(zc)
+    with caplog.at_level(logging.INFO, logger="hindcast.buoys"):
+        rec = buoys.read_buoy(zc)
+    spectral = buoys.read_buoy(path)
+    assert "no VHM0; VAVH read as hs" in caplog.text and "no VTM02; VTZA read as tm02" in caplog.text
+    np.testing.assert_array_equal(rec.data["hs"].values, spectral.data["hs"].values)
+    np.testing.assert_array_equal(rec.data["tm02"].values, spectral.data["tm02"].values)
+    assert rec.dropped[("hs", "QC flag 4")] == 1
+    # where VHM0 is there, it wins over VAVH
+    both = ds.assign(VAVH=ds["VHM0"] * 0.95)
+    both.to_netcdf(tmp_path / "both.nc")
+    np.testing.assert_array_equal(buoys.read_buoy(tmp_path / "both.nc").data["hs"].values,
+                                  spectral.data["hs"].values)
 
 
 NDBC_TEXT = """#YY  MM DD hh mm WDIR WSPD GST  WVHT   DPD   APD MWD   PRES  ATMP  WTMP  DEWP  VIS PTDY  TIDE
