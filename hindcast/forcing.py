@@ -422,8 +422,12 @@ def check_period(ds: xr.Dataset, start, end, variable: str) -> None:
             f"available {np.datetime_as_string(t0, 'm')} to {np.datetime_as_string(t1, 'm')}")
 
 
+class RegionNotCovered(WavechainError):
+    """An input's lon/lat grid does not cover the points asked for (:func:`check_region`)."""
+
+
 def check_region(ds: xr.Dataset, lon, lat, variable: str) -> None:
-    """Raise unless the lon/lat grid of ``ds`` covers every target point."""
+    """Raise :class:`RegionNotCovered` unless the lon/lat grid of ``ds`` covers every target point."""
     lon, lat = np.asarray(lon, float), np.asarray(lat, float)
     lon = (lon + 180.0) % 360.0 - 180.0
     x, y = ds["lon"].values, ds["lat"].values
@@ -432,7 +436,7 @@ def check_region(ds: xr.Dataset, lon, lat, variable: str) -> None:
                              f"points to interpolate, has lat {y.size} x lon {x.size}")
     eps = 1e-9
     if lon.min() < x[0] - eps or lon.max() > x[-1] + eps or lat.min() < y[0] - eps or lat.max() > y[-1] + eps:
-        raise WavechainError(
+        raise RegionNotCovered(
             f"{ds.attrs.get('source', 'dataset')}: {variable} does not cover the requested region "
             f"lon {lon.min():.3f}..{lon.max():.3f}, lat {lat.min():.3f}..{lat.max():.3f}; "
             f"available lon {x[0]:.3f}..{x[-1]:.3f}, lat {y[0]:.3f}..{y[-1]:.3f}")

@@ -301,7 +301,7 @@ class Model:
     spectral : SpectralGrid
     physics : object or None
         ``SourceTerms`` with ``accumulate(energy, state, source, diagonal)`` (and optionally a
-        ``limit(energy_new, energy_old, state, dt)`` action limiter); ``None``: no sources.
+        ``limit_step(energy_new, energy_start, state)`` action limiter); ``None``: no sources.
     wind : Wind or None
         Needed when the physics has wind input; ``None`` = calm.
     boundary : dict or None
@@ -498,7 +498,7 @@ class Simulation:
         e[~m.wet] = 0.0
         coupled = self.coupled if coupled is None else coupled
         refract = m.refraction and bool(np.any(m.refraction_active))
-        limit = m.physics is not None and hasattr(m.physics, "limit")
+        limit = m.physics is not None and hasattr(m.physics, "limit_step")
         state = None
         if m.physics is not None:
             state = m.source_state(self.elapsed, self.start)
@@ -513,8 +513,8 @@ class Simulation:
                     self._start = np.empty_like(e)
                 np.copyto(self._start, e)
                 reference = self._start
-            step_theta(e, m.turn_rate, m.propagator.theta_face, m.ddx, m.ddy, m.current_gradients,
-                       inv_dt, m.spectral.dtheta, m.spectral.full_circle, m.refraction_active)
+            step_theta(e, m.turn_rate, m.turn_faces, m.turn_largest, inv_dt, m.spectral.dtheta,
+                       m.spectral.full_circle, m.refraction_active)
         np.copyto(self._old, e)
         self._source.fill(0.0)
         self._diag.fill(0.0)
@@ -536,12 +536,7 @@ class Simulation:
         if limit:
             # SWAN's limiter acts on the change over the step; no clipping at 0 needed after
             # it: the limited change lies between 0 - E_old and dE
-            if hasattr(m.physics, "limit_step"):
-                m.physics.limit_step(e, reference, state)
-            else:
-                np.subtract(e, reference, out=self._source)
-                m.physics.limit(self._source, state)
-                np.add(reference, self._source, out=e)
+            m.physics.limit_step(e, reference, state)
         if self.nan_check:
             self._check_finite(dt if advance else 0.0)
         if advance:

@@ -31,6 +31,7 @@ run's ``case.toml`` is refused.
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import logging
 from dataclasses import dataclass, field
@@ -92,7 +93,9 @@ class RunResult:
 SPHERICAL_METRICS_CRS = "EPSG:3857"
 
 
-def _grid(case: Case):
+def grid_nodes(case: Case) -> dict:
+    """The grid nodes of a case, before any input is read: ``{"lon", "lat"}`` (deg, [ny, nx]),
+    as :func:`build` makes them (also for estimates of a run's size)."""
     r, spec = case.region, case.grid
     if spec.node_on:
         p = case.point(spec.node_on)
@@ -110,12 +113,6 @@ def _grid(case: Case):
     return buoys.grid_through_point(anchor[0], anchor[1], spec.projection, box, spec.dx, spec.dy)
 
 
-def grid_nodes(case: Case) -> dict:
-    """The grid nodes of a case, before any input is read: ``{"lon", "lat"}`` (deg, [ny, nx]),
-    as :func:`build` makes them (also for estimates of a run's size)."""
-    return _grid(case)
-
-
 def _spacing(case: Case) -> str:
     g = case.grid
     if g.kind == "spherical":
@@ -125,23 +122,17 @@ def _spacing(case: Case) -> str:
     return f"[grid] dx = {g.dx:g} m, dy = {g.dy:g} m"
 
 
-class _NodesBeyondRegion:
-    """Says, when an input does not cover the grid's nodes, that a projected grid covers
-    the region's projected box, which reaches beyond the lon/lat box itself."""
-
-    def __init__(self, case: Case, nodes: dict):
-        self.case, self.nodes = case, nodes
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, kind, err, tb):
-        if not isinstance(err, WavechainError) or "does not cover the requested region" not in str(err):
-            return False
-        g, r = self.case.grid, self.case.region
+@contextlib.contextmanager
+def _nodes_beyond_region(case: Case, nodes: dict):
+    """Says, when an input does not cover a projected grid's nodes, that they cover the
+    region's projected box, which reaches beyond the lon/lat box itself."""
+    try:
+        yield
+    except forcing.RegionNotCovered as err:
+        g, r = case.grid, case.region
         if g.kind != "projected":
-            return False
-        lon, lat = self.nodes["lon"], self.nodes["lat"]
+            raise
+        lon, lat = nodes["lon"], nodes["lat"]
         raise WavechainError(
             f"{err}; the requested points are the grid's nodes, which cover the {g.projection} box around "
             f"[region] lon {r.lon_min:g}..{r.lon_max:g}, lat {r.lat_min:g}..{r.lat_max:g} and so reach lon "
@@ -158,16 +149,15 @@ def build(case: Case) -> Setup:
         Missing files or variables, wind or waves not covering the period or region, a
         point outside the grid or on land, a time step beyond ``[numerics] max_cfl``.
     """
-    nodes = _grid(case)  # {"lon", "lat"} of the grid nodes (deg)
+    nodes = grid_nodes(case)
     ny, nx = nodes["lon"].shape
     if nx < 3 or ny < 3:
         raise ConfigError(f"{_spacing(case)}: only {nx} x {ny} nodes fit the region; expected at least 3 x 3")
-    beyond = _NodesBeyondRegion(case, nodes)
     if nodes.get("depth") is not None:
         depth = nodes["depth"]  # the grid file's own depth, as SWAN reads a depth on its nodes
     else:
         bathy = forcing.open_bathymetry(case.files.bathymetry)
-        with beyond:
+        with _nodes_beyond_region(case, nodes):
             depth = forcing.depth_on_grid(bathy, nodes["lon"], nodes["lat"], method=case.grid.depth)
     depth = np.where(depth > case.grid.min_depth, depth, np.minimum(depth, 0.0))
     if nodes.get("mask") is not None:
@@ -176,7 +166,7 @@ def build(case: Case) -> Setup:
     grid = Grid.from_lonlat(nodes["lon"], nodes["lat"], depth, crs=metrics)
     spectral = SpectralGrid(case.spectral.fmin, case.spectral.fmax, case.spectral.nfreq, case.spectral.ndir)
     per = case.period
-    with beyond:
+    with _nodes_beyond_region(case, nodes):
         wind_ds = forcing.wind_on_grid(forcing.open_era5_wind(case.files.wind), nodes["lon"], nodes["lat"],
                                        per.t0, per.t1)
     u, v = np.asarray(wind_ds["u10"].values), np.asarray(wind_ds["v10"].values)
@@ -186,7 +176,7 @@ def build(case: Case) -> Setup:
     t_end = per.t0 + np.timedelta64(int(round(per.nsteps * per.timestep * 1e9)), "ns")  # the last time level
     if case.boundary.source == "parametric":
         waves = boundary_forcing.open_era5_waves(case.files.boundary, gamma=case.boundary.gamma)
-        with beyond:
+        with _nodes_beyond_region(case, nodes):
             boundary = parametric_boundary(grid, spectral, waves, per.t0, t_end, case.boundary.sides,
                                            case.boundary.gamma, case.boundary.dspr)
     elif case.boundary.source == "spectra":

@@ -156,8 +156,8 @@ def turning_faces(theta_face, ddx, ddy, cur):
     ``c_theta(p, f, q) = rate[p, f] * faces[p, 0, q] + faces[p, 1, q]`` with
     ``faces[p, 0, q] = sin t_q dd/dx - cos t_q dd/dy`` (depth refraction) and
     ``faces[p, 1, q] = sin t_q cos t_q dUx/dx - cos^2 t_q dUx/dy + sin^2 t_q dUy/dx
-    - sin t_q cos t_q dUy/dy`` (current refraction), the same expressions as
-    :func:`step_theta`'s (SWAN technical documentation eq. 2.17, Cartesian form).
+    - sin t_q cos t_q dUy/dy`` (current refraction), for :func:`step_theta` and
+    :func:`sweep_coupled` (SWAN technical documentation eq. 2.17, Cartesian form).
 
     Returns
     -------
@@ -456,7 +456,7 @@ def _tridiag_solve(a, b, c, r, x, gam):
 
 
 @numba.njit(cache=True, parallel=True)
-def step_theta(energy, rate, theta_face, ddx, ddy, cur, inv_dt, dtheta, circle, active):
+def step_theta(energy, rate, faces, largest, inv_dt, dtheta, circle, active):
     """Implicit upwind refraction step in theta, in place (flux form, first order).
 
     ``dtheta (E_j - E_j^n)/dt + F_{j+1/2} - F_{j-1/2} = 0`` with
@@ -468,12 +468,9 @@ def step_theta(energy, rate, theta_face, ddx, ddy, cur, inv_dt, dtheta, circle, 
     energy : float64[nnode, nfreq, ndir]
     rate : float64[nnode, nfreq]
         ``(dsigma/dd) / k`` (m/s... rad m/s per m depth gradient).
-    theta_face : float64[ndir + 1]
-        Face directions; face j is between bins j-1 and j, face ndir = face 0 + 2 pi.
-    ddx, ddy : float64[nnode]
-        Depth gradient.
-    cur : float64[nnode, 4]
-        Current gradients (dUx/dx, dUx/dy, dUy/dx, dUy/dy) (1/s).
+    faces, largest : float64[nnode, 2, ndir + 1], float64[nnode, 2]
+        The depth and current factors of the face turning rates and their largest
+        magnitudes, from :func:`turning_faces` (face j is between bins j-1 and j).
     inv_dt : float
     dtheta : float
     circle : bool
@@ -500,19 +497,10 @@ def step_theta(energy, rate, theta_face, ddx, ddy, cur, inv_dt, dtheta, circle, 
         gam = np.empty(nd)
         u = np.empty(nd)
         z = np.empty(nd)
-        cf = np.empty(nd + 1)
-        cu = np.empty(nd + 1)
-        for j in range(nd + 1):
-            t = theta_face[j]
-            sn = np.sin(t)
-            cs = np.cos(t)
-            cf[j] = sn * ddx[p] - cs * ddy[p]
-            cu[j] = sn * cs * cur[p, 0] - cs * cs * cur[p, 1] + sn * sn * cur[p, 2] - sn * cs * cur[p, 3]
-        cmax = 0.0
-        umax = 0.0
-        for j in range(nd + 1):
-            cmax = max(cmax, abs(cf[j]))
-            umax = max(umax, abs(cu[j]))
+        cf = faces[p, 0]
+        cu = faces[p, 1]
+        cmax = largest[p, 0]
+        umax = largest[p, 1]
         for f in range(nf):
             rt = rate[p, f]
             # skip bins turning by less than SKIP_TURN of a bin per step (deep water)
