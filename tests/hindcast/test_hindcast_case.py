@@ -131,3 +131,14 @@ def test_a_spherical_grid_needs_its_spacing_in_degrees():
     data["grid"]["dlon"] = 0.02
     case = build(data)
     assert (case.grid.dlon, case.grid.dlat) == (0.02, 0.02)
+
+
+def test_a_curvilinear_grid_needs_its_grid_file():
+    data = sample_data()
+    data["grid"]["kind"] = "curvilinear"
+    with pytest.raises(ConfigError, match=r"\[files\] grid: \[grid\] kind = 'curvilinear' needs a grid file") as info:
+        build(data)
+    assert "\n" not in str(info.value)
+    data["files"]["grid"] = "no_such_grid.nc"
+    with pytest.raises(ConfigError, match=r"not found: .*no_such_grid\.nc"):
+        build(data)

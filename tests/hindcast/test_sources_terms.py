@@ -181,6 +181,11 @@ def test_westhuysen_whitecapping_matches_naive_and_its_two_parts():
 def test_westhuysen_whitecapping_needs_the_yan_input():
     from wavebase.errors import ConfigError
 
+    with pytest.raises(ConfigError, match=r"Westhuysen2007\.br: expected a positive saturation threshold"):
+        Westhuysen2007(br=0.0)
+    with pytest.raises(ConfigError, match=r"Yan1987\.d: expected a coefficient >= 0"):
+        Yan1987(d=-0.04)
+
     with pytest.raises(ConfigError, match="Westhuysen2007 needs the Yan1987 wind input"):
         SourceTerms(wind=Komen1984(), whitecapping=Westhuysen2007())
     terms = SourceTerms.swan_gen3_westhuysen()
