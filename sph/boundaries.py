@@ -69,7 +69,7 @@ SUCTION_MIN_SUPPORT = 0.95  # kernel sum of fluid + dummy volumes for a wet dumm
 
 
 @numba.njit(cache=True, parallel=True)
-def wall_condition(start, index, x, z, u, w, rho, p, mass, kind, wall_ax, wall_az, prm, u_visc, w_visc):
+def wall_condition(start, end, index, x, z, u, w, rho, p, mass, kind, wall_ax, wall_az, prm, u_visc, w_visc):
     """Pressure, density and no-slip viscous velocity of every dummy particle, in place."""
     h = prm.h
     w_self = kernel_value(0.0, h, prm.kernel)
@@ -87,7 +87,7 @@ def wall_condition(start, index, x, z, u, w, rho, p, mass, kind, wall_ax, wall_a
         snx = 0.0  # sum_f (x_f - x_w) W: the direction of the fluid, the wall normal
         snz = 0.0
         support = mass[i] / prm.rho0 * w_self  # kernel sum of fluid and dummy volumes
-        for k in range(start[i], start[i + 1]):
+        for k in range(start[i], end[i]):
             j = index[k]
             dx = x[i] - x[j]
             dz = z[i] - z[j]

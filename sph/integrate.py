@@ -45,9 +45,8 @@ from sph.scheme import (
     SHIFTING_FICKIAN,
     SchemeParameters,
     continuity,
-    correction_matrix,
+    corrected_momentum,
     equation_of_state,
-    momentum,
     pair_factors,
     position_divergence,
     shifting_displacement,
@@ -151,11 +150,11 @@ class Solver:
         self.step = int(step)
         n = particles.n
         self.gcorr = np.zeros((3, n))
-        self.lren = np.zeros((3, n))
         self.grad_rho = np.zeros((2, n))
         self.shift = np.zeros((2, n))
         self.div_r = np.zeros(n)
         self.neighbours = None
+        self._factor = None
         skin = NEIGHBOUR_SKIN * scheme.h if neighbour_skin is None else float(neighbour_skin)
         self.verlet = VerletList(SUPPORT_RADIUS * scheme.h, skin)
         self.timings = {"neighbours": 0.0, "forces": 0.0, "integration": 0.0}
@@ -172,16 +171,18 @@ class Solver:
         t1 = _time.perf_counter()
         if self.step % REORDER_INTERVAL == 0:
             self.reorder()
-        start, index, distance = self.verlet.neighbours(P.x, P.z)
-        factor = pair_factors(distance, prm)
-        self.neighbours = (start, index, factor)
+        pairs = self.verlet.neighbours(P.x, P.z)
+        start, end, index = pairs.start, pairs.end, pairs.index
+        factor = self._factor
+        if factor is None or factor.size != index.size:  # a new wide list: buffers of its size
+            factor = self._factor = np.empty(index.size)
+        pair_factors(start, end, pairs.distance, prm, factor)
+        self.neighbours = (start, end, index, factor)
         t2 = _time.perf_counter()
-        wall_condition(start, index, P.x, P.z, P.u, P.w, P.rho, P.p, P.mass, P.kind, P.wall_ax, P.wall_az,
+        wall_condition(start, end, index, P.x, P.z, P.u, P.w, P.rho, P.p, P.mass, P.kind, P.wall_ax, P.wall_az,
                        prm, P.u_visc, P.w_visc)
-        correction_matrix(start, index, factor, P.x, P.z, P.rho, P.mass, P.kind, prm, self.gcorr,
-                          self.lren, self.grad_rho)
-        momentum(start, index, factor, P.x, P.z, P.u, P.w, P.u_visc, P.w_visc, P.rho, P.p, P.mass, P.kind,
-                 self.gcorr, prm, P.ax, P.az)
+        corrected_momentum(start, end, index, factor, P.x, P.z, P.u, P.w, P.u_visc, P.w_visc, P.rho, P.p, P.mass,
+                           P.kind, prm, self.gcorr, self.grad_rho, P.ax, P.az)
         t3 = _time.perf_counter()
         self.timings["integration"] += t1 - t0
         self.timings["neighbours"] += t2 - t1
@@ -217,7 +218,6 @@ class Solver:
         for name, values in P.arrays().items():
             setattr(P, name, np.ascontiguousarray(values[order]))
         self.gcorr = np.ascontiguousarray(self.gcorr[:, order])
-        self.lren = np.ascontiguousarray(self.lren[:, order])
         self.grad_rho = np.ascontiguousarray(self.grad_rho[:, order])
 
     # -------------------------------------------------------------- stepping
@@ -250,12 +250,12 @@ class Solver:
         kick(P.u, P.w, P.ax, P.az, P.kind, 0.5 * dt)
         if self.piston is not None:
             self.piston.apply(P, self.time + 0.5 * dt)  # wall velocity at the half step
-        start, index, factor = self.neighbours
+        start, end, index, factor = self.neighbours
         t1 = _time.perf_counter()
-        continuity(start, index, factor, P.x, P.z, P.u, P.w, P.rho, P.mass, P.kind, self.grad_rho, prm, P.drho)
+        continuity(start, end, index, factor, P.x, P.z, P.u, P.w, P.rho, P.mass, P.kind, self.grad_rho, prm, P.drho)
         if prm.shifting == SHIFTING_FICKIAN:  # from the configuration at x^n, with u^{n+1/2}
-            position_divergence(start, index, factor, P.x, P.z, P.rho, P.mass, P.kind, self.div_r)
-            shifting_displacement(start, index, factor, P.x, P.z, P.u, P.w, P.rho, P.mass, P.kind, self.div_r, prm,
+            position_divergence(start, end, index, factor, P.x, P.z, P.rho, P.mass, P.kind, self.div_r)
+            shifting_displacement(start, end, index, factor, P.x, P.z, P.u, P.w, P.rho, P.mass, P.kind, self.div_r, prm,
                                   dt, self.shift[0], self.shift[1])
         t2 = _time.perf_counter()
         drift(P.x, P.z, P.rho, P.u, P.w, P.drho, P.kind, dt)

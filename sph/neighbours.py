@@ -20,13 +20,16 @@ above is the costly part of finding neighbours; :class:`VerletList` runs it with
 ``support + skin`` and keeps that wider list while no particle has moved more than
 ``skin / 2`` since it was built: then every pair now closer than ``support`` was closer than
 ``support + skin`` at the build, so it is in the list. Each step the wide list is only
-filtered (one pass over its rows, distances against ``support``) into the same CSR form as
-:func:`neighbour_list` gives, so the interaction loops do not change. The filtered rows keep
-the order of the build, which differs from a fresh search's only in the order of summation
-(round-off).
+filtered (one pass over its rows, distances against ``support``) in place, each row where the
+wide list had it, into a :class:`PairList` (rows ``start[i] .. end[i]``), which every
+interaction loop reads. The filtered rows keep the order of the build, which differs from a
+fresh search's only in the order of summation (round-off). Writing in place into buffers that
+last as long as the wide list costs no allocation and no gather pass per step.
 """
 
 from __future__ import annotations
+
+from typing import NamedTuple
 
 import numba
 import numpy as np
@@ -141,10 +144,26 @@ def neighbour_list(x, z, support):
     return start, index
 
 
+class PairList(NamedTuple):
+    """Neighbour pairs as the interaction kernels read them: the neighbours of particle i are
+    ``index[start[i]:end[i]]``, at distances ``distance[start[i]:end[i]]`` (m).
+
+    Rows may have gaps between them (``end[i] <= start[i + 1]``): a list filtered from a wider
+    Verlet list keeps each row where the wide list had it, so the filter writes in place and
+    gathers nothing. ``start`` has n + 1 entries, so a compact CSR list ``(start, index)`` is
+    the PairList with ``end = start[1:]``.
+    """
+
+    start: np.ndarray  # int64 (n + 1,)
+    end: np.ndarray  # int64 (n,)
+    index: np.ndarray  # int32, neighbour j of each entry
+    distance: np.ndarray  # float64 (m), |x_i - x_j| of each entry
+
+
 @numba.njit(cache=True, parallel=True)
-def _filter_counts(vstart, vindex, x, z, support, scratch, scratch_r, counts):
-    """Pairs of the wide list closer than ``support``, written with their distance into
-    ``scratch, scratch_r`` at the start of each row; ``counts`` gets how many per row."""
+def _filter_rows(vstart, vindex, x, z, support, index, distance, end):
+    """The pairs of row i of the wide list closer than ``support``, with their distance, written
+    at the start of the same row of ``index, distance``; ``end[i]`` is one past the last."""
     s2 = support * support
     for i in prange(x.size):
         k = vstart[i]
@@ -156,39 +175,21 @@ def _filter_counts(vstart, vindex, x, z, support, scratch, scratch_r, counts):
             dz = zi - z[j]
             r2 = dx * dx + dz * dz
             if r2 < s2:
-                scratch[k] = j
-                scratch_r[k] = np.sqrt(r2)
+                index[k] = j
+                distance[k] = np.sqrt(r2)
                 k += 1
-        counts[i] = k - vstart[i]
+        end[i] = k
 
 
-@numba.njit(cache=True, parallel=True)
-def _gather_rows(vstart, scratch, scratch_r, start, index, distance):
-    for i in prange(start.size - 1):
-        s = start[i]
-        v = vstart[i]
-        for k in range(start[i + 1] - s):
-            index[s + k] = scratch[v + k]
-            distance[s + k] = scratch_r[v + k]
-
-
-@numba.njit(cache=True)
-def filter_list(vstart, vindex, x, z, support):
-    """CSR list ``(start, index, distance)`` of the pairs of the list ``(vstart, vindex)``
-    closer than ``support`` (m), in the order of that list; ``distance`` (m) is |x_i - x_j|
-    of each pair kept."""
-    n = x.size
-    scratch = np.empty(vindex.size, dtype=np.int32)
-    scratch_r = np.empty(vindex.size)
-    counts = np.empty(n, dtype=np.int64)
-    _filter_counts(vstart, vindex, x, z, support, scratch, scratch_r, counts)
-    start = np.zeros(n + 1, dtype=np.int64)
-    for i in range(n):
-        start[i + 1] = start[i] + counts[i]
-    index = np.empty(start[n], dtype=np.int32)
-    distance = np.empty(start[n])
-    _gather_rows(vstart, scratch, scratch_r, start, index, distance)
-    return start, index, distance
+def filter_list(vstart, vindex, x, z, support, out: PairList | None = None) -> PairList:
+    """PairList of the pairs of the CSR list ``(vstart, vindex)`` closer than ``support`` (m),
+    in the order of that list and in its rows (:class:`PairList`). ``out``, a PairList over the
+    same ``vstart`` (from an earlier call), is written over instead of allocating a new one."""
+    if out is None:
+        out = PairList(vstart, np.empty(x.size, dtype=np.int64), np.empty(vindex.size, dtype=np.int32),
+                       np.empty(vindex.size))
+    _filter_rows(vstart, vindex, x, z, support, out.index, out.distance, out.end)
+    return out
 
 
 @numba.njit(cache=True, parallel=True)
@@ -221,27 +222,32 @@ class VerletList:
         self.skin = float(skin)
         self.reference = None
         self._wide = None
+        self._pairs = None
         self.builds = 0
 
     def invalidate(self) -> None:
         """Forget the wide list (the particle arrays were permuted)."""
         self.reference = None
         self._wide = None
+        self._pairs = None
 
     def restore(self, x_ref, z_ref) -> None:
         """Rebuild the wide list from the positions ``x_ref, z_ref`` (m) of an earlier build."""
         self.reference = (np.ascontiguousarray(x_ref, dtype=np.float64),
                           np.ascontiguousarray(z_ref, dtype=np.float64))
         self._wide = neighbour_list(self.reference[0], self.reference[1], self.support + self.skin)
+        self._pairs = None  # the filtered rows live in buffers shaped like the wide list
         self.builds += 1
 
-    def neighbours(self, x, z) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """CSR list ``(start, index, distance)`` of the pairs closer than ``support`` at
-        ``(x, z)`` (:func:`filter_list`)."""
+    def neighbours(self, x, z) -> PairList:
+        """The pairs closer than ``support`` at ``(x, z)`` (:func:`filter_list`). The list is
+        written into the same buffers at every call while the wide list lasts: it holds until
+        the next call."""
         if (self._wide is None or self.reference[0].size != x.size
                 or 2.0 * largest_displacement(x, z, self.reference[0], self.reference[1]) >= self.skin):
             self.restore(x.copy(), z.copy())
-        return filter_list(self._wide[0], self._wide[1], x, z, self.support)
+        self._pairs = filter_list(self._wide[0], self._wide[1], x, z, self.support, self._pairs)
+        return self._pairs
 
 
 def find_neighbours(x, z, support: float) -> tuple[np.ndarray, np.ndarray]:

@@ -157,17 +157,15 @@ def equation_of_state(rho, kind, prm, p):
 
 
 @numba.njit(cache=True, parallel=True)
-def pair_factors(distance, prm):
-    """Kernel gradient factor F(r_ij) (1/m^4, ``sph.kernels``) of every pair of the list from
-    its ``distance`` (m), computed once per step and read by all the gradient passes.
+def pair_factors(start, end, distance, prm, factor):
+    """Kernel gradient factor F(r_ij) (1/m^4, ``sph.kernels``) of every pair of the rows
+    ``start[i] .. end[i]`` of a pair list (``sph.neighbours.PairList``) from its ``distance``
+    (m), into ``factor`` (laid out like the list), once per step for all the gradient passes.
 
-    No fastmath here: this loop runs over pairs, so the threads' chunks (and with them which
-    pairs the vectorised body and which the scalar remainder compute) change with the thread
-    count, and only strict IEEE arithmetic gives the same bits on both paths."""
-    factor = np.empty(distance.size)
-    for k in prange(distance.size):
-        factor[k] = kernel_gradient_factor(distance[k], prm.h, prm.kernel)
-    return factor
+    No fastmath here, so a pair gives the same bits in any build of the loop."""
+    for i in prange(end.size):
+        for k in range(start[i], end[i]):
+            factor[k] = kernel_gradient_factor(distance[k], prm.h, prm.kernel)
 
 
 @numba.njit(cache=True)
@@ -187,69 +185,70 @@ def correction_weight(det, correction, correction_lambda):
     return 0.0
 
 
-@numba.njit(cache=True, parallel=True, fastmath=PAIR_FASTMATH)
-def correction_matrix(start, index, factor, x, z, rho, mass, kind, prm, gcorr, lren, grad_rho):
-    """Per fluid particle: pressure-gradient correction ``gcorr`` (rows xx, xz, zz), the
-    density renormalisation ``lren`` (same layout) and <grad rho>^L (``grad_rho``, 2 rows).
+@numba.njit(cache=True, inline="always", fastmath=PAIR_FASTMATH)
+def _correct_at(i, start, end, index, factor, x, z, rho, mass, prm, gcorr, grad_rho):
+    """M_i, its correction G_i and <grad rho>^L_i of FLUID particle i, into column i."""
+    mxx = 0.0
+    mxz = 0.0
+    mzz = 0.0
+    gx = 0.0
+    gz = 0.0
+    for k in range(start[i], end[i]):
+        j = index[k]
+        dx = x[i] - x[j]
+        dz = z[i] - z[j]
+        f = factor[k]
+        v = mass[j] / rho[j]
+        mxx -= v * f * dx * dx
+        mxz -= v * f * dx * dz
+        mzz -= v * f * dz * dz
+        d = v * (rho[j] - rho[i]) * f
+        gx += d * dx
+        gz += d * dz
+    det = mxx * mzz - mxz * mxz
+    ixx = 1.0
+    ixz = 0.0
+    izz = 1.0
+    if det > 1e-12:
+        ixx = mzz / det
+        ixz = -mxz / det
+        izz = mxx / det
+    if det >= RENORMALISATION_MIN_DET:  # L_i = M_i^-1 renormalises the density gradient
+        grad_rho[0, i] = ixx * gx + ixz * gz
+        grad_rho[1, i] = ixz * gx + izz * gz
+    else:
+        grad_rho[0, i] = gx
+        grad_rho[1, i] = gz
+    s = correction_weight(det, prm.correction, prm.correction_lambda)
+    gcorr[0, i] = s * ixx + (1.0 - s)
+    gcorr[1, i] = s * ixz
+    gcorr[2, i] = s * izz + (1.0 - s)
 
-    Non-fluid rows are left as identity / zero.
+
+@numba.njit(cache=True, inline="always")
+def _no_correction_at(i, gcorr, grad_rho):
+    gcorr[0, i] = 1.0
+    gcorr[1, i] = 0.0
+    gcorr[2, i] = 1.0
+    grad_rho[0, i] = 0.0
+    grad_rho[1, i] = 0.0
+
+
+@numba.njit(cache=True, parallel=True, fastmath=PAIR_FASTMATH)
+def correction_matrix(start, end, index, factor, x, z, rho, mass, kind, prm, gcorr, grad_rho):
+    """Per fluid particle: the pressure-gradient correction G_i (``gcorr``, rows xx, xz, zz)
+    and the renormalised density gradient <grad rho>^L_i (``grad_rho``, 2 rows; module
+    docstring). Non-fluid columns get the identity / zero.
     """
     for i in prange(x.size):
-        if kind[i] != FLUID:
-            gcorr[0, i] = 1.0
-            gcorr[1, i] = 0.0
-            gcorr[2, i] = 1.0
-            lren[0, i] = 1.0
-            lren[1, i] = 0.0
-            lren[2, i] = 1.0
-            grad_rho[0, i] = 0.0
-            grad_rho[1, i] = 0.0
-            continue
-        mxx = 0.0
-        mxz = 0.0
-        mzz = 0.0
-        gx = 0.0
-        gz = 0.0
-        for k in range(start[i], start[i + 1]):
-            j = index[k]
-            dx = x[i] - x[j]
-            dz = z[i] - z[j]
-            f = factor[k]
-            v = mass[j] / rho[j]
-            mxx -= v * f * dx * dx
-            mxz -= v * f * dx * dz
-            mzz -= v * f * dz * dz
-            d = v * (rho[j] - rho[i]) * f
-            gx += d * dx
-            gz += d * dz
-        det = mxx * mzz - mxz * mxz
-        ixx = 1.0
-        ixz = 0.0
-        izz = 1.0
-        if det > 1e-12:
-            ixx = mzz / det
-            ixz = -mxz / det
-            izz = mxx / det
-        if det >= RENORMALISATION_MIN_DET:
-            lren[0, i] = ixx
-            lren[1, i] = ixz
-            lren[2, i] = izz
-            grad_rho[0, i] = ixx * gx + ixz * gz
-            grad_rho[1, i] = ixz * gx + izz * gz
+        if kind[i] == FLUID:
+            _correct_at(i, start, end, index, factor, x, z, rho, mass, prm, gcorr, grad_rho)
         else:
-            lren[0, i] = 1.0
-            lren[1, i] = 0.0
-            lren[2, i] = 1.0
-            grad_rho[0, i] = gx
-            grad_rho[1, i] = gz
-        s = correction_weight(det, prm.correction, prm.correction_lambda)
-        gcorr[0, i] = s * ixx + (1.0 - s)
-        gcorr[1, i] = s * ixz
-        gcorr[2, i] = s * izz + (1.0 - s)
+            _no_correction_at(i, gcorr, grad_rho)
 
 
 @numba.njit(cache=True, parallel=True, fastmath=PAIR_FASTMATH)
-def continuity(start, index, factor, x, z, u, w, rho, mass, kind, grad_rho, prm, drho):
+def continuity(start, end, index, factor, x, z, u, w, rho, mass, kind, grad_rho, prm, drho):
     """D rho / Dt (kg/m^3/s) of FLUID particles with the delta-SPH term (module docstring);
     other rows are zeroed. Wall neighbours enter with their own velocity ``u, w``."""
     h = prm.h
@@ -259,7 +258,7 @@ def continuity(start, index, factor, x, z, u, w, rho, mass, kind, grad_rho, prm,
     for i in prange(x.size):
         dri = 0.0
         if kind[i] == FLUID:
-            for k in range(start[i], start[i + 1]):
+            for k in range(start[i], end[i]):
                 j = index[k]
                 dx = x[i] - x[j]
                 dz = z[i] - z[j]
@@ -277,80 +276,127 @@ def continuity(start, index, factor, x, z, u, w, rho, mass, kind, grad_rho, prm,
         drho[i] = dri
 
 
+@numba.njit(cache=True, inline="always", fastmath=PAIR_FASTMATH)
+def _fluid_acceleration(i, start, end, index, factor, x, z, u, w, u_visc, w_visc, rho, p, mass, kind, gcorr, prm):
+    """Du/Dt (m/s^2) of FLUID particle i (module docstring), gravity included."""
+    h = prm.h
+    eta2 = VISCOSITY_EPS * h * h
+    visc0 = prm.alpha * prm.c0 * h
+    axi = 0.0
+    azi = 0.0
+    gxx = gcorr[0, i]
+    gxz = gcorr[1, i]
+    gzz = gcorr[2, i]
+    for k in range(start[i], end[i]):
+        j = index[k]
+        if kind[j] != FLUID and p[j] == 0.0:
+            continue  # a dry dummy (sph.boundaries): no water presses on it
+        dx = x[i] - x[j]
+        dz = z[i] - z[j]
+        r2 = dx * dx + dz * dz
+        f = factor[k]
+        wx = f * dx
+        wz = f * dz
+        # symmetric pressure term (p_i + p_j) / (rho_i rho_j) with the G_i correction
+        pij = mass[j] * (p[i] + p[j]) / (rho[i] * rho[j])
+        axi -= pij * (gxx * wx + gxz * wz)
+        azi -= pij * (gxz * wx + gzz * wz)
+        if kind[j] == FLUID:
+            uj = u[j]
+            wj = w[j]
+        else:
+            uj = u_visc[j]
+            wj = w_visc[j]
+        vr = (u[i] - uj) * dx + (w[i] - wj) * dz
+        if vr < 0.0:
+            visc = mass[j] * visc0 * vr / (0.5 * (rho[i] + rho[j]) * (r2 + eta2))
+            axi += visc * wx
+            azi += visc * wz
+    return axi + prm.gx, azi + prm.gz
+
+
+@numba.njit(cache=True, inline="always", fastmath=PAIR_FASTMATH)
+def _body_acceleration(i, start, end, index, factor, x, z, u, w, u_visc, w_visc, rho, p, mass, kind, gcorr, prm):
+    """Fluid force per unit mass (m/s^2) on BODY particle i: the exact opposite of the pair
+    forces its fluid neighbours receive (each with its own G_j); 0 for a dry one."""
+    axi = 0.0
+    azi = 0.0
+    if p[i] == 0.0:  # a dry body particle carries no force
+        return axi, azi
+    h = prm.h
+    eta2 = VISCOSITY_EPS * h * h
+    visc0 = prm.alpha * prm.c0 * h
+    for k in range(start[i], end[i]):
+        j = index[k]
+        if kind[j] != FLUID:
+            continue
+        dx = x[i] - x[j]
+        dz = z[i] - z[j]
+        r2 = dx * dx + dz * dz
+        f = factor[k]
+        # grad_j W_ji = -grad_i W_ij; the fluid's pressure term uses its own G_j
+        wx = -f * dx
+        wz = -f * dz
+        pij = mass[j] * (p[i] + p[j]) / (rho[i] * rho[j])
+        axi += pij * (gcorr[0, j] * wx + gcorr[1, j] * wz)
+        azi += pij * (gcorr[1, j] * wx + gcorr[2, j] * wz)
+        vr = (u_visc[i] - u[j]) * dx + (w_visc[i] - w[j]) * dz
+        if vr < 0.0:
+            visc = mass[j] * visc0 * vr / (0.5 * (rho[i] + rho[j]) * (r2 + eta2))
+            axi -= visc * wx
+            azi -= visc * wz
+    return axi, azi
+
+
 @numba.njit(cache=True, parallel=True, fastmath=PAIR_FASTMATH)
-def momentum(start, index, factor, x, z, u, w, u_visc, w_visc, rho, p, mass, kind, gcorr, prm, ax, az):
+def momentum(start, end, index, factor, x, z, u, w, u_visc, w_visc, rho, p, mass, kind, gcorr, prm, ax, az):
     """Du/Dt (m/s^2) of FLUID particles (module docstring), and the fluid force per unit
     mass on BODY particles; rows of other kinds are zeroed."""
-    h = prm.h
-    c0 = prm.c0
-    eta2 = VISCOSITY_EPS * h * h
     for i in prange(x.size):
-        ki = kind[i]
         axi = 0.0
         azi = 0.0
-        if ki == FLUID:
-            gxx = gcorr[0, i]
-            gxz = gcorr[1, i]
-            gzz = gcorr[2, i]
-            for k in range(start[i], start[i + 1]):
-                j = index[k]
-                if kind[j] != FLUID and p[j] == 0.0:
-                    continue  # a dry dummy (sph.boundaries): no water presses on it
-                dx = x[i] - x[j]
-                dz = z[i] - z[j]
-                r2 = dx * dx + dz * dz
-                f = factor[k]
-                wx = f * dx
-                wz = f * dz
-                # symmetric pressure term (p_i + p_j) / (rho_i rho_j) with the G_i correction
-                pij = mass[j] * (p[i] + p[j]) / (rho[i] * rho[j])
-                axi -= pij * (gxx * wx + gxz * wz)
-                azi -= pij * (gxz * wx + gzz * wz)
-                if kind[j] == FLUID:
-                    uj = u[j]
-                    wj = w[j]
-                else:
-                    uj = u_visc[j]
-                    wj = w_visc[j]
-                vr = (u[i] - uj) * dx + (w[i] - wj) * dz
-                if vr < 0.0:
-                    visc = mass[j] * prm.alpha * c0 * h * vr / (0.5 * (rho[i] + rho[j]) * (r2 + eta2))
-                    axi += visc * wx
-                    azi += visc * wz
-            axi += prm.gx
-            azi += prm.gz
-        elif ki == BODY and p[i] != 0.0:  # a dry body particle carries no force
-            for k in range(start[i], start[i + 1]):
-                j = index[k]
-                if kind[j] != FLUID:
-                    continue
-                dx = x[i] - x[j]
-                dz = z[i] - z[j]
-                r2 = dx * dx + dz * dz
-                f = factor[k]
-                # grad_j W_ji = -grad_i W_ij; the fluid's pressure term uses its own G_j
-                wx = -f * dx
-                wz = -f * dz
-                pij = mass[j] * (p[i] + p[j]) / (rho[i] * rho[j])
-                axi += pij * (gcorr[0, j] * wx + gcorr[1, j] * wz)
-                azi += pij * (gcorr[1, j] * wx + gcorr[2, j] * wz)
-                vr = (u_visc[i] - u[j]) * dx + (w_visc[i] - w[j]) * dz
-                if vr < 0.0:
-                    visc = mass[j] * prm.alpha * c0 * h * vr / (0.5 * (rho[i] + rho[j]) * (r2 + eta2))
-                    axi -= visc * wx
-                    azi -= visc * wz
+        if kind[i] == FLUID:
+            axi, azi = _fluid_acceleration(i, start, end, index, factor, x, z, u, w, u_visc, w_visc, rho, p,
+                                           mass, kind, gcorr, prm)
+        elif kind[i] == BODY:
+            axi, azi = _body_acceleration(i, start, end, index, factor, x, z, u, w, u_visc, w_visc, rho, p,
+                                          mass, kind, gcorr, prm)
         ax[i] = axi
         az[i] = azi
 
 
 @numba.njit(cache=True, parallel=True, fastmath=PAIR_FASTMATH)
-def position_divergence(start, index, factor, x, z, rho, mass, kind, div_r):
+def corrected_momentum(start, end, index, factor, x, z, u, w, u_visc, w_visc, rho, p, mass, kind, prm,
+                       gcorr, grad_rho, ax, az):
+    """:func:`correction_matrix` then :func:`momentum` in one pass over the fluid: each fluid
+    particle's row is read for M_i and at once again, from cache, for its acceleration (its
+    own G_i is all it needs). Bodies need their fluid neighbours' G_j, so they follow in a
+    second loop. Same results, bit for bit, as the two passes."""
+    for i in prange(x.size):
+        axi = 0.0
+        azi = 0.0
+        if kind[i] == FLUID:
+            _correct_at(i, start, end, index, factor, x, z, rho, mass, prm, gcorr, grad_rho)
+            axi, azi = _fluid_acceleration(i, start, end, index, factor, x, z, u, w, u_visc, w_visc, rho, p,
+                                           mass, kind, gcorr, prm)
+        else:
+            _no_correction_at(i, gcorr, grad_rho)
+        ax[i] = axi
+        az[i] = azi
+    for i in prange(x.size):
+        if kind[i] == BODY:
+            ax[i], az[i] = _body_acceleration(i, start, end, index, factor, x, z, u, w, u_visc, w_visc, rho, p,
+                                              mass, kind, gcorr, prm)
+
+
+@numba.njit(cache=True, parallel=True, fastmath=PAIR_FASTMATH)
+def position_divergence(start, end, index, factor, x, z, rho, mass, kind, div_r):
     """div r_i = -sum_j V_j r_ij . grad_i W_ij (-) of every FLUID particle (0 for other kinds):
     about 2 in the bulk in 2-D (1.95 on a lattice at h = 1.3 dx), 1.25 on a flat free surface."""
     for i in prange(x.size):
         d = 0.0
         if kind[i] == FLUID:
-            for k in range(start[i], start[i + 1]):
+            for k in range(start[i], end[i]):
                 j = index[k]
                 dx = x[i] - x[j]
                 dz = z[i] - z[j]
@@ -359,7 +405,7 @@ def position_divergence(start, index, factor, x, z, rho, mass, kind, div_r):
 
 
 @numba.njit(cache=True, parallel=True, fastmath=PAIR_FASTMATH)
-def shifting_displacement(start, index, factor, x, z, u, w, rho, mass, kind, div_r, prm, dt, dshift_x, dshift_z):
+def shifting_displacement(start, end, index, factor, x, z, u, w, rho, mass, kind, div_r, prm, dt, dshift_x, dshift_z):
     """Particle shifting displacement (m) of every FLUID particle for a step ``dt`` (s), in
     place (zero for other kinds), from the position divergence ``div_r`` of every particle
     (:func:`position_divergence`): the Fickian shifting of Lind et al. (2012) with the
@@ -375,7 +421,7 @@ def shifting_displacement(start, index, factor, x, z, u, w, rho, mass, kind, div
         gcx = 0.0
         gcz = 0.0
         near_surface = div_r[i] < threshold
-        for k in range(start[i], start[i + 1]):
+        for k in range(start[i], end[i]):
             j = index[k]
             f = factor[k]
             v = mass[j] / rho[j]

@@ -89,8 +89,8 @@ def test_density_diffusion_is_conservative():
     P.w[:] = 0.0
     s = Solver(P, prm)
     s.initialise()  # neighbours and the renormalised density gradient
-    start, index, factor = s.neighbours
-    continuity(start, index, factor, P.x, P.z, P.u, P.w, P.rho, P.mass, P.kind, s.grad_rho, prm, P.drho)
+    start, end, index, factor = s.neighbours
+    continuity(start, end, index, factor, P.x, P.z, P.u, P.w, P.rho, P.mass, P.kind, s.grad_rho, prm, P.drho)
     volume = P.mass / P.rho
     assert np.abs(P.drho).max() > 0  # the densities were perturbed, so diffusion acts
     assert abs(np.sum(volume * P.drho)) < 1e-12 * np.sum(volume * np.abs(P.drho))

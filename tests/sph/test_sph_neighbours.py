@@ -17,10 +17,12 @@ def naive_pairs(x, z, support):
     return pairs
 
 
-def list_pairs(start, index):
+def list_pairs(start, index, end=None):
+    """Pairs of a CSR list, or of a PairList's rows ``start[i]:end[i]`` if ``end`` is given."""
+    end = start[1:] if end is None else end
     pairs = set()
     for i in range(start.size - 1):
-        row = index[start[i]:start[i + 1]]
+        row = index[start[i]:end[i]]
         assert len(set(row.tolist())) == row.size  # no duplicates
         pairs.update((i, int(j)) for j in row)
     return pairs
@@ -88,15 +90,17 @@ def test_verlet_list_is_exact_while_particles_move_less_than_half_the_skin():
         step = rng.normal(size=(2, x.size))
         step *= 0.0099 / np.hypot(*step).max()  # largest displacement just under skin / 2
         xn, zn = x + step[0], z + step[1]
-        start, index, distance = verlet.neighbours(xn, zn)
+        pairs = verlet.neighbours(xn, zn)
         assert verlet.builds == 1
-        assert list_pairs(start, index) == naive_pairs(xn, zn, support)
-        i = np.repeat(np.arange(x.size), np.diff(start))
-        np.testing.assert_allclose(distance, np.hypot(xn[i] - xn[index], zn[i] - zn[index]), rtol=1e-12)
+        assert list_pairs(pairs.start, pairs.index, pairs.end) == naive_pairs(xn, zn, support)
+        for i in range(x.size):
+            row = slice(pairs.start[i], pairs.end[i])
+            j = pairs.index[row]
+            np.testing.assert_allclose(pairs.distance[row], np.hypot(xn[i] - xn[j], zn[i] - zn[j]), rtol=1e-12)
     x[7] += 0.0101  # one particle past skin / 2: the wide list is rebuilt
-    start, index, _ = verlet.neighbours(x, z)
+    pairs = verlet.neighbours(x, z)
     assert verlet.builds == 2
-    assert list_pairs(start, index) == naive_pairs(x, z, support)
+    assert list_pairs(pairs.start, pairs.index, pairs.end) == naive_pairs(x, z, support)
 
 
 def test_verlet_list_without_skin_searches_every_call_and_refuses_bad_sizes():
@@ -106,9 +110,9 @@ def test_verlet_list_without_skin_searches_every_call_and_refuses_bad_sizes():
     x, z = rng.uniform(0, 1, 200), rng.uniform(0, 1, 200)
     verlet = VerletList(0.1, 0.0)
     for _ in range(3):
-        start, index, _ = verlet.neighbours(x, z)
+        pairs = verlet.neighbours(x, z)
     assert verlet.builds == 3
-    assert list_pairs(start, index) == naive_pairs(x, z, 0.1)
+    assert list_pairs(pairs.start, pairs.index, pairs.end) == naive_pairs(x, z, 0.1)
     with pytest.raises(ValueError, match="skin"):
         VerletList(0.1, -0.01)
     with pytest.raises(ValueError, match="support"):

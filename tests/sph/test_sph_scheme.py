@@ -26,25 +26,28 @@ def lattice_with_free_surface(correction, lam=0.5):
     P = block(xs, zs, FLUID, DX, 1000.0)
     prm = SchemeParameters(h=1.3 * DX, c0=20.0, rho0=1000.0, gamma=7.0, eos=0, alpha=0.02, delta=0.1,
                            gx=0.0, gz=-9.81, correction=correction, correction_lambda=lam, kernel=0)
-    start, index, distance = VerletList(2.0 * prm.h, 0.0).neighbours(P.x, P.z)
-    factor = pair_factors(distance, prm)
+    pairs = VerletList(2.0 * prm.h, 0.0).neighbours(P.x, P.z)
+    factor = np.empty(pairs.index.size)
+    pair_factors(pairs.start, pairs.end, pairs.distance, prm, factor)
     gcorr = np.empty((3, P.n))
-    lren = np.empty((3, P.n))
     grad_rho = np.empty((2, P.n))
-    correction_matrix(start, index, factor, P.x, P.z, P.rho, P.mass, P.kind, prm, gcorr, lren, grad_rho)
-    return P, start, index, factor, gcorr
+    correction_matrix(pairs.start, pairs.end, pairs.index, factor, P.x, P.z, P.rho, P.mass, P.kind, prm, gcorr,
+                      grad_rho)
+    return P, pairs, factor, gcorr
 
 
-def raw_gradient(P, start, index, factor, f, i):
+def raw_gradient(P, pairs, factor, f, i):
     """sum_j V_j (f_j - f_i) grad_i W_ij: the uncorrected gradient of f at particle i."""
-    j = index[start[i]:start[i + 1]]
-    v = P.mass[j] / P.rho[j] * (f[j] - f[i]) * factor[start[i]:start[i + 1]]
+    row = slice(pairs.start[i], pairs.end[i])
+    j = pairs.index[row]
+    v = P.mass[j] / P.rho[j] * (f[j] - f[i]) * factor[row]
     return np.array([np.sum(v * (P.x[i] - P.x[j])), np.sum(v * (P.z[i] - P.z[j]))])
 
 
-def determinant(P, start, index, factor, i):
-    j = index[start[i]:start[i + 1]]
-    v = P.mass[j] / P.rho[j] * factor[start[i]:start[i + 1]]
+def determinant(P, pairs, factor, i):
+    row = slice(pairs.start[i], pairs.end[i])
+    j = pairs.index[row]
+    v = P.mass[j] / P.rho[j] * factor[row]
     dx, dz = P.x[i] - P.x[j], P.z[i] - P.z[j]
     m = -np.array([[np.sum(v * dx * dx), np.sum(v * dx * dz)], [np.sum(v * dx * dz), np.sum(v * dz * dz)]])
     return np.linalg.det(m)
@@ -67,13 +70,13 @@ def test_weight_limits():
 
 @pytest.mark.parametrize("correction", [CORRECTION_THRESHOLD, CORRECTION_SMOOTH])
 def test_corrected_gradient_of_a_linear_field_is_exact_where_the_support_is_full_enough(correction):
-    P, start, index, factor, gcorr = lattice_with_free_surface(correction)
+    P, pairs, factor, gcorr = lattice_with_free_surface(correction)
     a = np.array([3.0, -2.0])
     f = a[0] * P.x + a[1] * P.z
     checked = 0
     for i in range(P.n):
-        det = determinant(P, start, index, factor, i)
-        g = raw_gradient(P, start, index, factor, f, i)
+        det = determinant(P, pairs, factor, i)
+        g = raw_gradient(P, pairs, factor, f, i)
         G = np.array([[gcorr[0, i], gcorr[1, i]], [gcorr[1, i], gcorr[2, i]]])
         w = correction_weight(det, correction, 0.5)
         # G = w M^-1 + (1 - w) I, so G g = w a + (1 - w) g
@@ -84,7 +87,7 @@ def test_corrected_gradient_of_a_linear_field_is_exact_where_the_support_is_full
     assert checked > 0.8 * P.n
     # at the free surface and the lattice corners the raw gradient is far off: the correction matters
     top = np.argmax(P.z + 1e-6 * P.x)
-    assert np.linalg.norm(raw_gradient(P, start, index, factor, f, top) - a) > 0.3 * np.linalg.norm(a)
+    assert np.linalg.norm(raw_gradient(P, pairs, factor, f, top) - a) > 0.3 * np.linalg.norm(a)
 
 
 def test_no_correction_is_identity():
@@ -100,16 +103,18 @@ def test_density_diffusion_of_a_hydrostatic_field(diffusion):
     delta-SPH term alone. Antuono et al.'s form is zero pair by pair where <grad rho>^L is
     exact (everywhere here), Molteni & Colagrossi's is zero in the bulk only (to second order)
     and diffuses the stratification where the free surface cuts the support."""
-    P, start, index, factor, _ = lattice_with_free_surface(CORRECTION_THRESHOLD)
+    P, pairs, factor, _ = lattice_with_free_surface(CORRECTION_THRESHOLD)
     depth = P.z.max() + 0.5 * DX
     P.rho[:] = 1000.0 + 1000.0 * 9.81 * (depth - P.z) / 20.0**2  # linear EOS, c0 = 20 m/s
     prm = SchemeParameters(h=1.3 * DX, c0=20.0, rho0=1000.0, gamma=7.0, eos=1, alpha=0.02, delta=0.1,
                            gx=0.0, gz=-9.81, correction=CORRECTION_THRESHOLD, correction_lambda=0.5,
                            kernel=0, diffusion=diffusion)
-    gcorr, lren, grad_rho = np.empty((3, P.n)), np.empty((3, P.n)), np.empty((2, P.n))
-    correction_matrix(start, index, factor, P.x, P.z, P.rho, P.mass, P.kind, prm, gcorr, lren, grad_rho)
+    gcorr, grad_rho = np.empty((3, P.n)), np.empty((2, P.n))
+    correction_matrix(pairs.start, pairs.end, pairs.index, factor, P.x, P.z, P.rho, P.mass, P.kind, prm, gcorr,
+                      grad_rho)
     drho = np.empty(P.n)
-    continuity(start, index, factor, P.x, P.z, P.u, P.w, P.rho, P.mass, P.kind, grad_rho, prm, drho)
+    continuity(pairs.start, pairs.end, pairs.index, factor, P.x, P.z, P.u, P.w, P.rho, P.mass, P.kind, grad_rho,
+               prm, drho)
     # scale of one pair's diffusive flux: delta h c0 |grad rho| / h
     scale = 0.1 * 1.3 * DX * 20.0 * 1000.0 * 9.81 / 20.0**2 / (1.3 * DX)
     margin = 2.6 * DX  # one support from every edge of the block: the bulk

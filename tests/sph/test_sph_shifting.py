@@ -22,11 +22,14 @@ def _prm():
 
 def _shift(P, dt=1e-3):
     prm = _prm()
-    start, index, distance = VerletList(2.0 * prm.h, 0.0).neighbours(P.x, P.z)
-    factor = pair_factors(distance, prm)
+    pairs = VerletList(2.0 * prm.h, 0.0).neighbours(P.x, P.z)
+    start, end, index = pairs.start, pairs.end, pairs.index
+    factor = np.empty(index.size)
+    pair_factors(start, end, pairs.distance, prm, factor)
     sx, sz, div_r = np.zeros(P.n), np.zeros(P.n), np.zeros(P.n)
-    position_divergence(start, index, factor, P.x, P.z, P.rho, P.mass, P.kind, div_r)
-    shifting_displacement(start, index, factor, P.x, P.z, P.u, P.w, P.rho, P.mass, P.kind, div_r, prm, dt, sx, sz)
+    position_divergence(start, end, index, factor, P.x, P.z, P.rho, P.mass, P.kind, div_r)
+    shifting_displacement(start, end, index, factor, P.x, P.z, P.u, P.w, P.rho, P.mass, P.kind, div_r, prm, dt, sx,
+                          sz)
     return sx, sz
 
 
