@@ -48,7 +48,6 @@ from sph.scheme import (
     corrected_momentum,
     equation_of_state,
     pair_factors,
-    position_divergence,
     shifting_displacement,
 )
 from wavebase.errors import NumericalBlowUp
@@ -152,7 +151,8 @@ class Solver:
         self.gcorr = np.zeros((3, n))
         self.grad_rho = np.zeros((2, n))
         self.shift = np.zeros((2, n))
-        self.div_r = np.zeros(n)
+        # div r and grad C of each particle (sph.scheme.continuity), only kept with shifting on
+        self.concentration = np.zeros((3, n if scheme.shifting == SHIFTING_FICKIAN else 0))
         self.neighbours = None
         self._factor = None
         skin = NEIGHBOUR_SKIN * scheme.h if neighbour_skin is None else float(neighbour_skin)
@@ -252,11 +252,10 @@ class Solver:
             self.piston.apply(P, self.time + 0.5 * dt)  # wall velocity at the half step
         start, end, index, factor = self.neighbours
         t1 = _time.perf_counter()
-        continuity(start, end, index, factor, P.x, P.z, P.u, P.w, P.rho, P.mass, P.kind, self.grad_rho, prm, P.drho)
+        continuity(start, end, index, factor, P.x, P.z, P.u, P.w, P.rho, P.mass, P.kind, self.grad_rho, prm, P.drho,
+                   self.concentration)
         if prm.shifting == SHIFTING_FICKIAN:  # from the configuration at x^n, with u^{n+1/2}
-            position_divergence(start, end, index, factor, P.x, P.z, P.rho, P.mass, P.kind, self.div_r)
-            shifting_displacement(start, end, index, factor, P.x, P.z, P.u, P.w, P.rho, P.mass, P.kind, self.div_r, prm,
-                                  dt, self.shift[0], self.shift[1])
+            shifting_displacement(start, end, index, P.u, P.w, P.kind, self.concentration, prm, dt, self.shift)
         t2 = _time.perf_counter()
         drift(P.x, P.z, P.rho, P.u, P.w, P.drho, P.kind, dt)
         if prm.shifting == SHIFTING_FICKIAN:

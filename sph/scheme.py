@@ -248,15 +248,26 @@ def correction_matrix(start, end, index, factor, x, z, rho, mass, kind, prm, gco
 
 
 @numba.njit(cache=True, parallel=True, fastmath=PAIR_FASTMATH)
-def continuity(start, end, index, factor, x, z, u, w, rho, mass, kind, grad_rho, prm, drho):
+def continuity(start, end, index, factor, x, z, u, w, rho, mass, kind, grad_rho, prm, drho, concentration):
     """D rho / Dt (kg/m^3/s) of FLUID particles with the delta-SPH term (module docstring);
-    other rows are zeroed. Wall neighbours enter with their own velocity ``u, w``."""
+    other rows are zeroed. Wall neighbours enter with their own velocity ``u, w``.
+
+    With shifting on (``prm.shifting``) the same pass also writes, per fluid particle, the
+    moments of the particle concentration the shifting needs (module docstring, "Particle
+    shifting") into ``concentration`` (3, n): row 0 the position divergence
+    div r_i = -sum_j V_j r_ij . grad_i W_ij (-; about 2 in the bulk in 2-D, 1.95 on a lattice
+    at h = 1.3 dx, 1.25 on a flat free surface), rows 1-2 grad C_i = sum_j V_j grad_i W_ij
+    (1/m). Without shifting ``concentration`` is not touched (a (3, 0) array will do)."""
     h = prm.h
     diff = prm.delta * h * prm.c0
     # Antuono et al. (2010): subtract the renormalised gradients; Molteni & Colagrossi: do not
     renorm = 1.0 if prm.diffusion == DIFFUSION_ANTUONO else 0.0
+    shifting = prm.shifting != SHIFTING_NONE
     for i in prange(x.size):
         dri = 0.0
+        div_r = 0.0
+        gcx = 0.0
+        gcz = 0.0
         if kind[i] == FLUID:
             for k in range(start[i], end[i]):
                 j = index[k]
@@ -273,7 +284,15 @@ def continuity(start, end, index, factor, x, z, u, w, rho, mass, kind, grad_rho,
                     psx = -c * dx - renorm * (grad_rho[0, i] + grad_rho[0, j])
                     psz = -c * dz - renorm * (grad_rho[1, i] + grad_rho[1, j])
                     dri += diff * vj * (psx * wx + psz * wz)
+                if shifting:
+                    div_r -= vj * f * r2
+                    gcx += vj * wx
+                    gcz += vj * wz
         drho[i] = dri
+        if shifting:
+            concentration[0, i] = div_r
+            concentration[1, i] = gcx
+            concentration[2, i] = gcz
 
 
 @numba.njit(cache=True, inline="always", fastmath=PAIR_FASTMATH)
@@ -390,45 +409,31 @@ def corrected_momentum(start, end, index, factor, x, z, u, w, u_visc, w_visc, rh
 
 
 @numba.njit(cache=True, parallel=True, fastmath=PAIR_FASTMATH)
-def position_divergence(start, end, index, factor, x, z, rho, mass, kind, div_r):
-    """div r_i = -sum_j V_j r_ij . grad_i W_ij (-) of every FLUID particle (0 for other kinds):
-    about 2 in the bulk in 2-D (1.95 on a lattice at h = 1.3 dx), 1.25 on a flat free surface."""
-    for i in prange(x.size):
-        d = 0.0
-        if kind[i] == FLUID:
-            for k in range(start[i], end[i]):
-                j = index[k]
-                dx = x[i] - x[j]
-                dz = z[i] - z[j]
-                d -= mass[j] / rho[j] * factor[k] * (dx * dx + dz * dz)
-        div_r[i] = d
-
-
-@numba.njit(cache=True, parallel=True, fastmath=PAIR_FASTMATH)
-def shifting_displacement(start, end, index, factor, x, z, u, w, rho, mass, kind, div_r, prm, dt, dshift_x, dshift_z):
-    """Particle shifting displacement (m) of every FLUID particle for a step ``dt`` (s), in
-    place (zero for other kinds), from the position divergence ``div_r`` of every particle
-    (:func:`position_divergence`): the Fickian shifting of Lind et al. (2012) with the
-    velocity-scaled coefficient of Skillen et al. (2013), tangential only at and near the free
-    surface (module docstring, "Particle shifting")."""
+def shifting_displacement(start, end, index, u, w, kind, concentration, prm, dt, shift):
+    """Particle shifting displacement (m) of every FLUID particle for a step ``dt`` (s), into
+    ``shift`` (rows x, z; zero for other kinds), from the concentration moments of every
+    particle that :func:`continuity` wrote (``concentration``: div r, grad C): the Fickian
+    shifting of Lind et al. (2012) with the velocity-scaled coefficient of Skillen et al.
+    (2013), tangential only at and near the free surface (module docstring, "Particle
+    shifting"). Reads only the kinds and div r of the neighbours."""
     a_coef = prm.shifting_coefficient
     threshold = prm.shifting_surface_threshold
-    for i in prange(x.size):
+    dshift_x = shift[0]
+    dshift_z = shift[1]
+    div_r = concentration[0]
+    for i in prange(u.size):
         dshift_x[i] = 0.0
         dshift_z[i] = 0.0
         if kind[i] != FLUID:
             continue
-        gcx = 0.0
-        gcz = 0.0
+        gcx = concentration[1, i]
+        gcz = concentration[2, i]
         near_surface = div_r[i] < threshold
         for k in range(start[i], end[i]):
             j = index[k]
-            f = factor[k]
-            v = mass[j] / rho[j]
-            gcx += v * f * (x[i] - x[j])
-            gcz += v * f * (z[i] - z[j])
             if kind[j] == FLUID and div_r[j] < threshold:
                 near_surface = True
+                break
         speed = np.sqrt(u[i] * u[i] + w[i] * w[i])
         sx = -a_coef * prm.h * speed * dt * gcx
         sz = -a_coef * prm.h * speed * dt * gcz

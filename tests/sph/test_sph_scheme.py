@@ -114,7 +114,7 @@ def test_density_diffusion_of_a_hydrostatic_field(diffusion):
                       grad_rho)
     drho = np.empty(P.n)
     continuity(pairs.start, pairs.end, pairs.index, factor, P.x, P.z, P.u, P.w, P.rho, P.mass, P.kind, grad_rho,
-               prm, drho)
+               prm, drho, np.zeros((3, 0)))
     # scale of one pair's diffusive flux: delta h c0 |grad rho| / h
     scale = 0.1 * 1.3 * DX * 20.0 * 1000.0 * 9.81 / 20.0**2 / (1.3 * DX)
     margin = 2.6 * DX  # one support from every edge of the block: the bulk

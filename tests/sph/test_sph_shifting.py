@@ -7,7 +7,7 @@ import pytest
 from sph.case import Case
 from sph.neighbours import VerletList
 from sph.particles import FLUID, WALL, Particles, block
-from sph.scheme import SHIFTING_IDS, SchemeParameters, pair_factors, position_divergence, shifting_displacement
+from sph.scheme import SHIFTING_IDS, SchemeParameters, continuity, pair_factors, shifting_displacement
 from sph.simulation import Simulation
 from wavebase.config import from_mapping
 
@@ -26,11 +26,11 @@ def _shift(P, dt=1e-3):
     start, end, index = pairs.start, pairs.end, pairs.index
     factor = np.empty(index.size)
     pair_factors(start, end, pairs.distance, prm, factor)
-    sx, sz, div_r = np.zeros(P.n), np.zeros(P.n), np.zeros(P.n)
-    position_divergence(start, end, index, factor, P.x, P.z, P.rho, P.mass, P.kind, div_r)
-    shifting_displacement(start, end, index, factor, P.x, P.z, P.u, P.w, P.rho, P.mass, P.kind, div_r, prm, dt, sx,
-                          sz)
-    return sx, sz
+    grad_rho, drho = np.zeros((2, P.n)), np.zeros(P.n)
+    concentration, shift = np.zeros((3, P.n)), np.zeros((2, P.n))
+    continuity(start, end, index, factor, P.x, P.z, P.u, P.w, P.rho, P.mass, P.kind, grad_rho, prm, drho, concentration)
+    shifting_displacement(start, end, index, P.u, P.w, P.kind, concentration, prm, dt, shift)
+    return shift[0], shift[1]
 
 
 def _tank(nx=30, nz=20, hole=None):
