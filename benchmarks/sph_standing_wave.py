@@ -22,7 +22,8 @@ by the fitted surface amplitude: the transfer functions u/eta and w/eta of linea
 free of the damping.
 
 usage: python benchmarks/sph_standing_wave.py [--dx 0.00625] [--correction threshold]
-       [--correction-lambda 0.5] [--h-factor 1.3] [--threads 2] [--out DIR | --analyse DIR]
+       [--correction-lambda 0.5] [--h-factor 1.3] [--physics KEY=VALUE,...] [--threads 2]
+       [--out DIR | --analyse DIR]
 """
 
 from __future__ import annotations
@@ -41,6 +42,7 @@ from flume.analysis import damped_oscillation, sloshing_modes
 from sph.case import load_case
 from sph.geometry import sloshing_frequency
 from sph.simulation import Simulation
+from wavebase.config import setting_override
 
 CASE = Path(__file__).resolve().parent.parent / "data" / "cases" / "standing_wave.toml"
 
@@ -103,6 +105,8 @@ def main(argv=None) -> None:
     ap.add_argument("--correction", default=None, help="[physics] kernel_correction")
     ap.add_argument("--correction-lambda", type=float, default=None, help="[physics] correction_lambda (-)")
     ap.add_argument("--h-factor", type=float, default=None, help="[particles] h_factor, h / dx (-)")
+    ap.add_argument("--physics", default="", metavar="KEY=VALUE,...",
+                    help="other [physics] overrides, e.g. shifting=none (each read like a --set value)")
     ap.add_argument("--threads", type=int, default=2, help="numba threads (count)")
     ap.add_argument("--out", type=Path, default=None, help="folder for probes.nc (default: none written)")
     ap.add_argument("--analyse", type=Path, default=None,
@@ -112,6 +116,7 @@ def main(argv=None) -> None:
     case, _ = load_case(CASE, dx=args.dx)
     physics = {k: v for k, v in (("kernel_correction", args.correction),
                                  ("correction_lambda", args.correction_lambda)) if v is not None}
+    physics.update(setting_override(item, "shifting=none") for item in filter(None, args.physics.split(",")))
     case = dataclasses.replace(case, physics=dataclasses.replace(case.physics, **physics))
     if args.h_factor is not None:
         case = dataclasses.replace(case, particles=dataclasses.replace(case.particles, h_factor=args.h_factor))
@@ -123,7 +128,7 @@ def main(argv=None) -> None:
         print(f"standing wave: dx {case.particles.dx} m (h/dx {case.water.depth / case.particles.dx:.0f}, "
               f"2a/dx {2 * case.sloshing.amplitude / case.particles.dx:.1f}), h_factor "
               f"{case.particles.h_factor}, correction {case.physics.kernel_correction} "
-              f"(lambda {case.physics.correction_lambda}), {n} particles")
+              f"(lambda {case.physics.correction_lambda}), shifting {case.physics.shifting}, {n} particles")
         t0 = time.perf_counter()
         ds = sim.run(show_progress=True)
         wall = time.perf_counter() - t0
