@@ -14,7 +14,15 @@ from sph.geometry import build_particles
 from sph.integrate import DampingZone, Solver, TimeStepControl
 from sph.kernels import kernel_id
 from sph.piston import check_paddle_travel
-from sph.scheme import CORRECTION_IDS, DIFFUSION_IDS, EOS_IDS, SHIFTING_IDS, WALL_SLIP_IDS, SchemeParameters
+from sph.scheme import (
+    CORRECTION_IDS,
+    DIFFUSION_IDS,
+    EOS_IDS,
+    SHIFTING_IDS,
+    TENSILE_CONTROL_IDS,
+    WALL_SLIP_IDS,
+    SchemeParameters,
+)
 from wavebase.errors import ConfigError
 
 __all__ = ["build_solver", "sound_speed", "wave_sound_speed"]
@@ -61,6 +69,7 @@ def build_solver(case: Case, signal: xr.Dataset | None = None) -> tuple[Solver, 
         kernel=kernel_id(case.particles.kernel), diffusion=DIFFUSION_IDS[ph.density_diffusion],
         wall_slip=WALL_SLIP_IDS[ph.wall_slip], shifting=SHIFTING_IDS[ph.shifting],
         shifting_coefficient=ph.shifting_coefficient, shifting_surface_threshold=ph.shifting_surface_threshold,
+        tensile_control=TENSILE_CONTROL_IDS[ph.tensile_control],
     )
     damping = None
     if case.damping is not None:

@@ -20,7 +20,9 @@ A case file has these tables (every key optional unless marked; unknown keys are
                 (``"threshold"``|``"smooth"``|``"none"``), ``correction_lambda`` (0.5),
                 ``wall_slip`` (``"no_slip"``|``"free_slip"``, the viscous wall, sph.boundaries),
                 ``shifting`` (``"none"``|``"fickian"``), ``shifting_coefficient`` (A, 2),
-                ``shifting_surface_threshold`` (div r, 1.5; particle shifting, sph.scheme)
+                ``shifting_surface_threshold`` (div r, 1.5; particle shifting, sph.scheme),
+                ``tensile_control`` (``"none"``|``"sun2018"``, the tensile-instability
+                control of sph.scheme)
 ``[time]``      ``t_end`` (s, required), ``cfl`` (0.25), ``force_factor`` (0.25),
                 ``viscous_factor`` (0.125), ``probe_rate`` (Hz, 50), ``snapshot_interval``
                 (s, 0 = none), ``checkpoint_interval`` (s of simulated time, 0 = end only)
@@ -51,7 +53,7 @@ from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 
 from sph.kernels import kernel_id
-from sph.scheme import CORRECTION_IDS, DIFFUSION_IDS, EOS_IDS, SHIFTING_IDS, WALL_SLIP_IDS
+from sph.scheme import CORRECTION_IDS, DIFFUSION_IDS, EOS_IDS, SHIFTING_IDS, TENSILE_CONTROL_IDS, WALL_SLIP_IDS
 from wavebase.config import choice, from_mapping, load_toml, positive
 from wavebase.errors import ConfigError
 from wavebase.samples import resolve_input
@@ -120,6 +122,7 @@ class Physics:
     shifting: str = "none"
     shifting_coefficient: float = 2.0
     shifting_surface_threshold: float = 1.5
+    tensile_control: str = "none"
 
     def __post_init__(self):
         positive("[physics].rho0", self.rho0, "kg/m^3")
@@ -136,6 +139,7 @@ class Physics:
         choice("[physics].shifting", self.shifting, SHIFTING_IDS)
         positive("[physics].shifting_coefficient", self.shifting_coefficient, "-")
         positive("[physics].shifting_surface_threshold", self.shifting_surface_threshold, "-")
+        choice("[physics].tensile_control", self.tensile_control, TENSILE_CONTROL_IDS)
 
 
 @dataclass(frozen=True)
@@ -360,6 +364,7 @@ class Case:
             "correction_lambda": self.physics.correction_lambda, "eos": self.physics.eos,
             "wall_slip": self.physics.wall_slip, "shifting": self.physics.shifting,
             "shifting_coefficient": self.physics.shifting_coefficient,
+            "tensile_control": self.physics.tensile_control,
         } | ({} if self.sloshing is None else {"sloshing_amplitude": self.sloshing.amplitude,
                                                "sloshing_mode": self.sloshing.mode})
 

@@ -43,6 +43,7 @@ from sph.neighbours import VerletList, spatial_order
 from sph.particles import FLUID, Particles
 from sph.scheme import (
     SHIFTING_FICKIAN,
+    TENSILE_SUN2018,
     SchemeParameters,
     continuity,
     corrected_momentum,
@@ -151,8 +152,12 @@ class Solver:
         self.gcorr = np.zeros((3, n))
         self.grad_rho = np.zeros((2, n))
         self.shift = np.zeros((2, n))
-        # div r and grad C of each particle (sph.scheme.continuity), only kept with shifting on
-        self.concentration = np.zeros((3, n if scheme.shifting == SHIFTING_FICKIAN else 0))
+        # div r and grad C (sph.scheme.continuity) and the free-surface flag, kept with shifting
+        # or the tensile-instability control on; every particle counts as at the surface until
+        # the first detection (the sum form of the pressure term, the default scheme's)
+        self._surface_pass = scheme.shifting == SHIFTING_FICKIAN or scheme.tensile_control == TENSILE_SUN2018
+        self.concentration = np.zeros((3, n if self._surface_pass else 0))
+        self.surface = np.ones(n, dtype=np.int8)
         self.neighbours = None
         self._factor = None
         skin = NEIGHBOUR_SKIN * scheme.h if neighbour_skin is None else float(neighbour_skin)
@@ -182,7 +187,7 @@ class Solver:
         wall_condition(start, end, index, P.x, P.z, P.u, P.w, P.rho, P.p, P.mass, P.kind, P.wall_ax, P.wall_az,
                        prm, P.u_visc, P.w_visc)
         corrected_momentum(start, end, index, factor, P.x, P.z, P.u, P.w, P.u_visc, P.w_visc, P.rho, P.p, P.mass,
-                           P.kind, prm, self.gcorr, self.grad_rho, P.ax, P.az)
+                           P.kind, prm, self.surface, self.gcorr, self.grad_rho, P.ax, P.az)
         t3 = _time.perf_counter()
         self.timings["integration"] += t1 - t0
         self.timings["neighbours"] += t2 - t1
@@ -219,6 +224,7 @@ class Solver:
             setattr(P, name, np.ascontiguousarray(values[order]))
         self.gcorr = np.ascontiguousarray(self.gcorr[:, order])
         self.grad_rho = np.ascontiguousarray(self.grad_rho[:, order])
+        self.surface = np.ascontiguousarray(self.surface[order])
 
     # -------------------------------------------------------------- stepping
     def time_step(self) -> float:
@@ -254,8 +260,9 @@ class Solver:
         t1 = _time.perf_counter()
         continuity(start, end, index, factor, P.x, P.z, P.u, P.w, P.rho, P.mass, P.kind, self.grad_rho, prm, P.drho,
                    self.concentration)
-        if prm.shifting == SHIFTING_FICKIAN:  # from the configuration at x^n, with u^{n+1/2}
-            shifting_displacement(start, end, index, P.u, P.w, P.kind, self.concentration, prm, dt, self.shift)
+        if self._surface_pass:  # from the configuration at x^n, with u^{n+1/2}
+            shifting_displacement(start, end, index, P.u, P.w, P.kind, self.concentration, prm, dt, self.shift,
+                                  self.surface)
         t2 = _time.perf_counter()
         drift(P.x, P.z, P.rho, P.u, P.w, P.drho, P.kind, dt)
         if prm.shifting == SHIFTING_FICKIAN:

@@ -64,6 +64,19 @@ of it nor crowded into it from below. The positions only are shifted (no Taylor 
 u and rho), as DualSPHysics does; |delta r| <= A h |u| dt |grad C| is a small fraction of dx
 per step (|u| dt <= C_cfl h Ma).
 
+Tensile-instability control (``[physics] tensile_control = "sun2018"``; off by default). Under
+tension the symmetric pressure term attracts particles to each other, they pair up and the
+water opens voids (Swegle, Hicks & Attaway 1995). Where p_i < 0 and particle i is neither at
+nor next to the free surface, the pressure term of particle i uses p_j - p_i instead of
+p_j + p_i (the TIC of Sun, Colagrossi, Marrone, Antuono & Zhang 2018, CMAME 328, delta-plus-SPH),
+i.e. |p_i| + p_j: the difference form of the gradient, which gives no force for a uniform
+tension and so no attraction, where the sum form would pull neighbours together. At and next to
+the free surface (detected as for the shifting, from the previous step's configuration) the
+sum form stays, as it must for the surface condition p = 0 with a truncated kernel. The pair
+force is then not antisymmetric; a body's force is taken as the exact opposite of what its
+fluid neighbours receive with their own form, so forces on structures still balance the fluid's
+momentum change pair by pair.
+
 Kinds of particles: see ``sph.particles``. Rates are computed for FLUID particles; for BODY
 particles ``ax, az`` receive the fluid force on that particle divided by its mass, taken as
 the exact opposite of the pair force the fluid particle receives (so body forces balance the
@@ -94,6 +107,9 @@ DIFFUSION_IDS = {"antuono": DIFFUSION_ANTUONO, "molteni_colagrossi": DIFFUSION_M
 SHIFTING_NONE = 0
 SHIFTING_FICKIAN = 1
 SHIFTING_IDS = {"none": SHIFTING_NONE, "fickian": SHIFTING_FICKIAN}
+TENSILE_NONE = 0
+TENSILE_SUN2018 = 1
+TENSILE_CONTROL_IDS = {"none": TENSILE_NONE, "sun2018": TENSILE_SUN2018}
 WALL_NO_SLIP = 0
 WALL_FREE_SLIP = 1
 WALL_SLIP_IDS = {"no_slip": WALL_NO_SLIP, "free_slip": WALL_FREE_SLIP}
@@ -125,6 +141,7 @@ class SchemeParameters(NamedTuple):
     shifting: int = 0  # SHIFTING_NONE / SHIFTING_FICKIAN
     shifting_coefficient: float = 2.0  # A of the Fickian shifting (-)
     shifting_surface_threshold: float = 1.5  # div r below which a particle is at the free surface (-)
+    tensile_control: int = 0  # TENSILE_NONE / TENSILE_SUN2018
 
 
 @numba.njit(cache=True, inline="always")
@@ -252,17 +269,18 @@ def continuity(start, end, index, factor, x, z, u, w, rho, mass, kind, grad_rho,
     """D rho / Dt (kg/m^3/s) of FLUID particles with the delta-SPH term (module docstring);
     other rows are zeroed. Wall neighbours enter with their own velocity ``u, w``.
 
-    With shifting on (``prm.shifting``) the same pass also writes, per fluid particle, the
-    moments of the particle concentration the shifting needs (module docstring, "Particle
+    With shifting or the tensile-instability control on (``prm.shifting``,
+    ``prm.tensile_control``) the same pass also writes, per fluid particle, the moments of the
+    particle concentration that they need (module docstring, "Particle
     shifting") into ``concentration`` (3, n): row 0 the position divergence
     div r_i = -sum_j V_j r_ij . grad_i W_ij (-; about 2 in the bulk in 2-D, 1.95 on a lattice
     at h = 1.3 dx, 1.25 on a flat free surface), rows 1-2 grad C_i = sum_j V_j grad_i W_ij
-    (1/m). Without shifting ``concentration`` is not touched (a (3, 0) array will do)."""
+    (1/m). Without either ``concentration`` is not touched (a (3, 0) array will do)."""
     h = prm.h
     diff = prm.delta * h * prm.c0
     # Antuono et al. (2010): subtract the renormalised gradients; Molteni & Colagrossi: do not
     renorm = 1.0 if prm.diffusion == DIFFUSION_ANTUONO else 0.0
-    shifting = prm.shifting != SHIFTING_NONE
+    shifting = prm.shifting != SHIFTING_NONE or prm.tensile_control != TENSILE_NONE
     for i in prange(x.size):
         dri = 0.0
         div_r = 0.0
@@ -295,9 +313,20 @@ def continuity(start, end, index, factor, x, z, u, w, rho, mass, kind, grad_rho,
             concentration[2, i] = gcz
 
 
+@numba.njit(cache=True, inline="always")
+def _own_pressure(i, p, surface, prm):
+    """p_i as it enters particle i's pressure term: |p_i| where the tensile-instability control
+    acts (module docstring), p_i otherwise."""
+    if prm.tensile_control == TENSILE_SUN2018 and p[i] < 0.0 and surface[i] == 0:
+        return -p[i]
+    return p[i]
+
+
 @numba.njit(cache=True, inline="always", fastmath=PAIR_FASTMATH)
-def _fluid_acceleration(i, start, end, index, factor, x, z, u, w, u_visc, w_visc, rho, p, mass, kind, gcorr, prm):
+def _fluid_acceleration(i, start, end, index, factor, x, z, u, w, u_visc, w_visc, rho, p, mass, kind, gcorr, prm,
+                        surface):
     """Du/Dt (m/s^2) of FLUID particle i (module docstring), gravity included."""
+    p_own = _own_pressure(i, p, surface, prm)
     h = prm.h
     eta2 = VISCOSITY_EPS * h * h
     visc0 = prm.alpha * prm.c0 * h
@@ -317,7 +346,7 @@ def _fluid_acceleration(i, start, end, index, factor, x, z, u, w, u_visc, w_visc
         wx = f * dx
         wz = f * dz
         # symmetric pressure term (p_i + p_j) / (rho_i rho_j) with the G_i correction
-        pij = mass[j] * (p[i] + p[j]) / (rho[i] * rho[j])
+        pij = mass[j] * (p_own + p[j]) / (rho[i] * rho[j])
         axi -= pij * (gxx * wx + gxz * wz)
         azi -= pij * (gxz * wx + gzz * wz)
         if kind[j] == FLUID:
@@ -335,13 +364,15 @@ def _fluid_acceleration(i, start, end, index, factor, x, z, u, w, u_visc, w_visc
 
 
 @numba.njit(cache=True, inline="always", fastmath=PAIR_FASTMATH)
-def _body_acceleration(i, start, end, index, factor, x, z, u, w, u_visc, w_visc, rho, p, mass, kind, gcorr, prm):
+def _body_acceleration(i, start, end, index, factor, x, z, u, w, u_visc, w_visc, rho, p, mass, kind, gcorr, prm,
+                       surface):
     """Fluid force per unit mass (m/s^2) on BODY particle i: the exact opposite of the pair
     forces its fluid neighbours receive (each with its own G_j); 0 for a dry one."""
     axi = 0.0
     azi = 0.0
     if p[i] == 0.0:  # a dry body particle carries no force
         return axi, azi
+    tic = prm.tensile_control == TENSILE_SUN2018
     h = prm.h
     eta2 = VISCOSITY_EPS * h * h
     visc0 = prm.alpha * prm.c0 * h
@@ -356,7 +387,10 @@ def _body_acceleration(i, start, end, index, factor, x, z, u, w, u_visc, w_visc,
         # grad_j W_ji = -grad_i W_ij; the fluid's pressure term uses its own G_j
         wx = -f * dx
         wz = -f * dz
-        pij = mass[j] * (p[i] + p[j]) / (rho[i] * rho[j])
+        pj = p[j]
+        if tic:
+            pj = _own_pressure(j, p, surface, prm)
+        pij = mass[j] * (p[i] + pj) / (rho[i] * rho[j])
         axi += pij * (gcorr[0, j] * wx + gcorr[1, j] * wz)
         azi += pij * (gcorr[1, j] * wx + gcorr[2, j] * wz)
         vr = (u_visc[i] - u[j]) * dx + (w_visc[i] - w[j]) * dz
@@ -368,25 +402,27 @@ def _body_acceleration(i, start, end, index, factor, x, z, u, w, u_visc, w_visc,
 
 
 @numba.njit(cache=True, parallel=True, fastmath=PAIR_FASTMATH)
-def momentum(start, end, index, factor, x, z, u, w, u_visc, w_visc, rho, p, mass, kind, gcorr, prm, ax, az):
+def momentum(start, end, index, factor, x, z, u, w, u_visc, w_visc, rho, p, mass, kind, gcorr, prm, surface, ax, az):
     """Du/Dt (m/s^2) of FLUID particles (module docstring), and the fluid force per unit
-    mass on BODY particles; rows of other kinds are zeroed."""
+    mass on BODY particles; rows of other kinds are zeroed. ``surface`` (int8 per particle,
+    1 at and next to the free surface, :func:`shifting_displacement`) is read only with the
+    tensile-instability control on."""
     for i in prange(x.size):
         axi = 0.0
         azi = 0.0
         if kind[i] == FLUID:
             axi, azi = _fluid_acceleration(i, start, end, index, factor, x, z, u, w, u_visc, w_visc, rho, p,
-                                           mass, kind, gcorr, prm)
+                                           mass, kind, gcorr, prm, surface)
         elif kind[i] == BODY:
             axi, azi = _body_acceleration(i, start, end, index, factor, x, z, u, w, u_visc, w_visc, rho, p,
-                                          mass, kind, gcorr, prm)
+                                          mass, kind, gcorr, prm, surface)
         ax[i] = axi
         az[i] = azi
 
 
 @numba.njit(cache=True, parallel=True, fastmath=PAIR_FASTMATH)
 def corrected_momentum(start, end, index, factor, x, z, u, w, u_visc, w_visc, rho, p, mass, kind, prm,
-                       gcorr, grad_rho, ax, az):
+                       surface, gcorr, grad_rho, ax, az):
     """:func:`correction_matrix` then :func:`momentum` in one pass over the fluid: each fluid
     particle's row is read for M_i and at once again, from cache, for its acceleration (its
     own G_i is all it needs). Bodies need their fluid neighbours' G_j, so they follow in a
@@ -397,7 +433,7 @@ def corrected_momentum(start, end, index, factor, x, z, u, w, u_visc, w_visc, rh
         if kind[i] == FLUID:
             _correct_at(i, start, end, index, factor, x, z, rho, mass, prm, gcorr, grad_rho)
             axi, azi = _fluid_acceleration(i, start, end, index, factor, x, z, u, w, u_visc, w_visc, rho, p,
-                                           mass, kind, gcorr, prm)
+                                           mass, kind, gcorr, prm, surface)
         else:
             _no_correction_at(i, gcorr, grad_rho)
         ax[i] = axi
@@ -405,25 +441,30 @@ def corrected_momentum(start, end, index, factor, x, z, u, w, u_visc, w_visc, rh
     for i in prange(x.size):
         if kind[i] == BODY:
             ax[i], az[i] = _body_acceleration(i, start, end, index, factor, x, z, u, w, u_visc, w_visc, rho, p,
-                                              mass, kind, gcorr, prm)
+                                              mass, kind, gcorr, prm, surface)
 
 
 @numba.njit(cache=True, parallel=True, fastmath=PAIR_FASTMATH)
-def shifting_displacement(start, end, index, u, w, kind, concentration, prm, dt, shift):
+def shifting_displacement(start, end, index, u, w, kind, concentration, prm, dt, shift, surface):
     """Particle shifting displacement (m) of every FLUID particle for a step ``dt`` (s), into
     ``shift`` (rows x, z; zero for other kinds), from the concentration moments of every
     particle that :func:`continuity` wrote (``concentration``: div r, grad C): the Fickian
     shifting of Lind et al. (2012) with the velocity-scaled coefficient of Skillen et al.
     (2013), tangential only at and near the free surface (module docstring, "Particle
-    shifting"). Reads only the kinds and div r of the neighbours."""
+    shifting"). Reads only the kinds and div r of the neighbours. Also writes ``surface`` (int8):
+    1 for a fluid particle at or next to the free surface (div r below the threshold, its own
+    or a fluid neighbour's), 0 elsewhere and for other kinds; the tensile-instability control
+    reads it. With ``prm.shifting`` off the shift is zero and only ``surface`` is written."""
     a_coef = prm.shifting_coefficient
     threshold = prm.shifting_surface_threshold
     dshift_x = shift[0]
     dshift_z = shift[1]
     div_r = concentration[0]
+    shifting = prm.shifting != SHIFTING_NONE
     for i in prange(u.size):
         dshift_x[i] = 0.0
         dshift_z[i] = 0.0
+        surface[i] = 0
         if kind[i] != FLUID:
             continue
         gcx = concentration[1, i]
@@ -434,6 +475,9 @@ def shifting_displacement(start, end, index, u, w, kind, concentration, prm, dt,
             if kind[j] == FLUID and div_r[j] < threshold:
                 near_surface = True
                 break
+        surface[i] = 1 if near_surface else 0
+        if not shifting:
+            continue
         speed = np.sqrt(u[i] * u[i] + w[i] * w[i])
         sx = -a_coef * prm.h * speed * dt * gcx
         sz = -a_coef * prm.h * speed * dt * gcz

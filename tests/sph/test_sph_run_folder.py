@@ -82,12 +82,15 @@ def test_ctrl_c_writes_a_checkpoint_and_resume_continues_bit_for_bit(tmp_path):
     np.testing.assert_array_equal(ds.p_wall.values, ds_ref.p_wall.values)
 
 
-def test_resume_in_a_moving_flow_rebuilds_the_same_neighbour_list(tmp_path):
+@pytest.mark.parametrize("physics", ["", '[physics]\nshifting = "fickian"\ntensile_control = "sun2018"\n'])
+def test_resume_in_a_moving_flow_rebuilds_the_same_neighbour_list(tmp_path, physics):
     """A checkpoint between two neighbour builds, with particles that have changed cells since
     the last one: the resumed run must rebuild the wide list from the stored build positions,
-    not from the checkpoint's (which would sum the pairs in another order)."""
+    not from the checkpoint's (which would sum the pairs in another order). Also with shifting
+    and the tensile-instability control, whose free-surface flag is carried from one step to
+    the next."""
     text = COLLAPSE.replace("dx = 0.01", "dx = 0.01\nneighbour_skin = 1.0").replace(
-        "t_end = 0.12", "t_end = 0.08\ncheckpoint_interval = 0.05")
+        "t_end = 0.12", "t_end = 0.08\ncheckpoint_interval = 0.05") + physics
     path = write_case(tmp_path, text)
     case_half, _ = load_case(path, t_end=0.05)
     case_full, _ = load_case(path)

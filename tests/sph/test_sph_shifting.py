@@ -3,10 +3,11 @@ void, tangential only at the free surface; and a still tank with it stays still.
 
 import numpy as np
 import pytest
+from sph_lattices import walled_lattice
 
 from sph.case import Case
 from sph.neighbours import VerletList
-from sph.particles import FLUID, WALL, Particles, block
+from sph.particles import FLUID
 from sph.scheme import SHIFTING_IDS, SchemeParameters, continuity, pair_factors, shifting_displacement
 from sph.simulation import Simulation
 from wavebase.config import from_mapping
@@ -29,24 +30,15 @@ def _shift(P, dt=1e-3):
     grad_rho, drho = np.zeros((2, P.n)), np.zeros(P.n)
     concentration, shift = np.zeros((3, P.n)), np.zeros((2, P.n))
     continuity(start, end, index, factor, P.x, P.z, P.u, P.w, P.rho, P.mass, P.kind, grad_rho, prm, drho, concentration)
-    shifting_displacement(start, end, index, P.u, P.w, P.kind, concentration, prm, dt, shift)
+    shifting_displacement(start, end, index, P.u, P.w, P.kind, concentration, prm, dt, shift,
+                          np.zeros(P.n, dtype=np.int8))
     return shift[0], shift[1]
 
 
 def _tank(nx=30, nz=20, hole=None):
     """Water on a bed between two walls (3 dummy layers), moving at 1 m/s; ``hole`` removes
     the fluid particle nearest to that point."""
-    fx, fz = np.meshgrid((np.arange(nx) + 0.5) * DX, (np.arange(nz) + 0.5) * DX)
-    fx, fz = fx.ravel(), fz.ravel()
-    if hole is not None:
-        keep = np.hypot(fx - hole[0], fz - hole[1]) > 0.1 * DX
-        fx, fz = fx[keep], fz[keep]
-    bx, bz = np.meshgrid((np.arange(-3, nx + 3) + 0.5) * DX, -(np.arange(3) + 0.5) * DX)
-    lx, lz = np.meshgrid(-(np.arange(3) + 0.5) * DX, (np.arange(nz + 5) + 0.5) * DX)
-    rx, rz = np.meshgrid(nx * DX + (np.arange(3) + 0.5) * DX, (np.arange(nz + 5) + 0.5) * DX)
-    P = Particles.concatenate([block(fx, fz, FLUID, DX, 1000.0),
-                               block(np.concatenate([bx.ravel(), lx.ravel(), rx.ravel()]),
-                                     np.concatenate([bz.ravel(), lz.ravel(), rz.ravel()]), WALL, DX, 1000.0)])
+    P = walled_lattice(nx, nz, DX, hole)
     P.u[P.kind == FLUID] = 1.0
     return P
 
@@ -80,11 +72,15 @@ def test_particles_move_into_a_void_by_the_fickian_law():
     assert np.hypot(sx, sz)[ring].max() < 0.01 * DX
 
 
-def test_a_still_tank_with_shifting_stays_still_and_hydrostatic():
+@pytest.mark.parametrize("physics", [{"shifting": "fickian"}, {"tensile_control": "sun2018"},
+                                     {"shifting": "fickian", "tensile_control": "sun2018"}])
+def test_a_still_tank_with_shifting_stays_still_and_hydrostatic(physics):
+    """Also with the tensile-instability control (sph.scheme), which reads the surface flag
+    of the same pass."""
     case = from_mapping(Case, {
         "name": "still", "tank": {"length": 0.3, "height": 0.25}, "particles": {"dx": 0.01},
         "water": {"depth": 0.16}, "time": {"t_end": 0.5, "probe_rate": 50.0},
-        "physics": {"shifting": "fickian"}, "pressure_probes": [{"name": "bed", "x": 0.15, "z": 0.0}]})
+        "physics": physics, "pressure_probes": [{"name": "bed", "x": 0.15, "z": 0.0}]})
     sim = Simulation(case)
     x0 = sim.solver.particles.x.copy()
     ds = sim.run(show_progress=False)
