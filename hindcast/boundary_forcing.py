@@ -1,7 +1,8 @@
-"""Wave parameters for the open boundaries from ERA5-layout gridded fields.
+"""Wave parameters for the open boundaries from ERA5- or Copernicus Marine-layout gridded fields.
 
 Reads ``swh`` (m), ``pp1d`` (peak period, s) or, when absent, ``mwp`` (s) and ``mwd``
-(nautical degrees, coming from) in the ERA5 single-levels layouts accepted by
+(nautical degrees, coming from), or the Copernicus Marine wave products' ``VHM0``, ``VTPK`` /
+``VTM10`` and ``VMDR`` (renamed to those), in the single-levels layouts accepted by
 :func:`hindcast.forcing.normalise_era5` (int16 packing, descending latitude, ``valid_time``,
 0..360 longitudes, ``expver``/``number``), and interpolates them along the boundary nodes
 of the computational grid: bilinear in space, linear in time, the direction through its
@@ -63,20 +64,46 @@ def jonswap_period_ratio(gamma: float = 3.3, moment: int = -1) -> float:
     raise WavechainError(f"moment: expected -1, 1 or 2, got {moment}")
 
 
+# Copernicus Marine wave products (e.g. GLOBAL_ANALYSISFORECAST_WAV_001_027,
+# MEDSEA_MULTIYEAR_WAV_006_012; Copernicus Marine product user manuals, variables named as in
+# the CMEMS wave PUMs): the same parameters as ERA5's under other names. VTM10 is the
+# spectral-moments (-1, 0) period, the quantity ERA5 calls mwp.
+COPERNICUS_MARINE_WAVES = {"VHM0": "swh", "VTPK": "pp1d", "VTM10": "mwp", "VMDR": "mwd"}
+
+
+def copernicus_marine_as_era5(raw: xr.Dataset, source: str) -> xr.Dataset:
+    """A Copernicus Marine wave-field dataset (``VHM0``, ``VTPK`` or ``VTM10``, ``VMDR`` on
+    time/latitude/longitude) renamed to the ERA5 names; any other dataset is returned as it
+    is. Where both an ERA5 and a Copernicus name are in one file, the ERA5 one is kept."""
+    if "VHM0" not in raw.data_vars or "swh" in raw.data_vars:
+        return raw
+    rename = {cm: era5 for cm, era5 in COPERNICUS_MARINE_WAVES.items()
+              if cm in raw.data_vars and era5 not in raw.data_vars}
+    log.info("%s: Copernicus Marine wave fields, read as %s", source,
+             ", ".join(f"{cm} -> {era5}" for cm, era5 in rename.items()))
+    return raw.rename(rename)
+
+
 def open_era5_waves(path: str | Path, chunks=None, member: int = 0, gamma: float = 3.3) -> xr.Dataset:
-    """Open ERA5-layout wave parameters and return ``hs``, ``tp``, ``dir`` on time/lat/lon.
+    """Open gridded wave parameters and return ``hs``, ``tp``, ``dir`` on time/lat/lon.
+
+    Two layouts: ERA5's (``swh``, ``pp1d`` or ``mwp``, ``mwd``) and Copernicus Marine's
+    (``VHM0``, ``VTPK`` or ``VTM10``, ``VMDR``; :data:`COPERNICUS_MARINE_WAVES`), which are read
+    the same way once renamed.
 
     Raises
     ------
     WavechainError
-        A required variable is missing (``swh``, ``mwd`` and one of ``pp1d``/``mwp``).
+        A required variable is missing (``swh``, ``mwd`` and one of ``pp1d``/``mwp``, or their
+        Copernicus Marine names).
     """
     source = str(path)
-    raw = forcing.open_dataset(path, chunks)
+    raw = copernicus_marine_as_era5(forcing.open_dataset(path, chunks), source)
     period = "pp1d" if "pp1d" in raw.data_vars else "mwp" if "mwp" in raw.data_vars else None
     if period is None:
         raise WavechainError(f"{source}: no wave period; expected pp1d (peak period) or mwp "
-                             f"(mean period), found {', '.join(map(str, raw.data_vars))}")
+                             f"(mean period), or VTPK / VTM10 (Copernicus Marine), found "
+                             f"{', '.join(map(str, raw.data_vars))}")
     ds = forcing.normalise_era5(raw, ("swh", period, "mwd"), (), member, source)
     out = xr.Dataset(attrs=ds.attrs)
     out["hs"] = ds["swh"].assign_attrs(units="m", standard_name="sea_surface_wave_significant_height")

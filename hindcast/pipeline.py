@@ -7,7 +7,8 @@
    region's box (``[grid] kind = "spherical"``, :func:`hindcast.buoys.lonlat_through_point`),
    with a node exactly on ``[grid] node_on``, as
    :meth:`hindcast.grid.Grid.from_lonlat` (metrics, scale factor, meridian convergence);
-   ``[boundary] source`` = parametric (ERA5 wave parameters) or spectra (point spectra);
+   ``[boundary] source`` = parametric (ERA5 or Copernicus Marine wave parameters) or spectra
+   (point spectra);
 2. depth from the DTM (``[grid] depth`` = sample | mean), nodes at or above ``min_depth``
    dry; wind from ERA5 (bilinear in space, linear in time, rotated into grid axes by the
    model through the convergence); the output points snapped to their nearest wet node

@@ -355,6 +355,47 @@ def test_boundary_mwp_fallback_and_missing_period(tmp_path):
         boundary_forcing.open_era5_waves(bad)
 
 
+def copernicus_marine_waves_file(path, era5_path, period="VTPK"):
+    """The ERA5 test file in a Copernicus Marine wave product's layout: VHM0, VTPK (or VTM10),
+    VMDR as float32 with a _FillValue on land, dims time/latitude/longitude, latitude ascending."""
+    era5 = xr.open_dataset(era5_path).load()
+    source_period = "pp1d" if "pp1d" in era5 else "mwp"
+    ds = xr.Dataset({"VHM0": era5["swh"], period: era5[source_period], "VMDR": era5["mwd"]})
+    ds = ds.rename({"valid_time": "time"}).sortby("latitude")
+    for name, std, units in (("VHM0", "sea_surface_wave_significant_height", "m"),
+                             (period, "sea_surface_wave_period_at_variance_spectral_density_maximum", "s"),
+                             ("VMDR", "sea_surface_wave_from_direction", "degree")):
+        ds[name].attrs = {"standard_name": std, "units": units}
+    enc = {n: {"dtype": "float32", "_FillValue": np.float32(-999.0)} for n in ds.data_vars}
+    ds.to_netcdf(path, encoding=enc)
+    return path
+
+
+def test_copernicus_marine_wave_fields_read_as_the_era5_ones(tmp_path, caplog):
+    era5 = era5_waves_file(tmp_path / "era5.nc")
+    cm = copernicus_marine_waves_file(tmp_path / "cmems.nc", era5)
+    with caplog.at_level(logging.INFO, logger="hindcast.boundary_forcing"):
+        waves = boundary_forcing.open_era5_waves(cm)
+    assert "Copernicus Marine wave fields" in caplog.text and "VHM0 -> swh" in caplog.text
+    lon = np.array([11.25, 12.0, 13.6, 13.9])
+    lat = np.array([37.0, 37.5, 38.4, 38.3])
+    times = T0 + np.array([0, 30, 150], "timedelta64[m]")
+    ours = boundary_forcing.boundary_parameters(waves, lon, lat, times)
+    ref = boundary_forcing.boundary_parameters(boundary_forcing.open_era5_waves(era5), lon, lat, times)
+    assert ours.attrs["filled_points"] == ref.attrs["filled_points"] == 2
+    for name in ("hs", "tp", "dir"):  # float32 against int16 packing: within the packing step
+        np.testing.assert_allclose(ours[name].values, ref[name].values, atol=6e-3)
+    # no peak period: VTM10 (the T_m-1,0 of ERA5's mwp) stands in, through the JONSWAP ratio
+    era5_mwp = era5_waves_file(tmp_path / "era5_mwp.nc", period="mwp", land=False)
+    tm10 = boundary_forcing.open_era5_waves(copernicus_marine_waves_file(tmp_path / "cm10.nc", era5_mwp, "VTM10"))
+    assert tm10["tp"].attrs["derived_from"] == "mwp"
+    np.testing.assert_allclose(tm10["tp"].values, 8.0 / boundary_forcing.jonswap_period_ratio(3.3), rtol=1e-4)
+    bad = tmp_path / "cm_no_period.nc"
+    xr.open_dataset(cm).drop_vars("VTPK").to_netcdf(bad)
+    with pytest.raises(WavechainError, match=r"cm_no_period\.nc: no wave period; .*VTPK / VTM10"):
+        boundary_forcing.open_era5_waves(bad)
+
+
 def test_jonswap_period_ratios_against_closed_form_and_dnv():
     m = lambda n: 0.25 * 1.25 ** ((n - 4) / 4) * math.gamma((4 - n) / 4)  # noqa: E731 (PM moments)
     assert boundary_forcing.jonswap_period_ratio(1.0, -1) == pytest.approx(m(-1) / m(0), rel=1e-6)
