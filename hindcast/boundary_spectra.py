@@ -29,6 +29,11 @@ and holds them in the implicit sweep (:class:`hindcast.propagation.Propagator`).
   (``efth(time, site, freq, dir)``, e.g. a WAVEWATCH III or SWAN spectral output, or a
   ``spectra.nc`` of a larger wavechain run), put on the model's bins and spread to the
   boundary nodes (two-site inverse distance); the model interpolates them in time.
+
+Which nodes are forced: whole edges (``[boundary] sides``) and parts of edges between given
+points (``[boundary] segments``, SWAN's ``BOUNDSPEC SEGMENT XY``; :func:`segment_positions`).
+On a side forced only in part the other nodes hold zero spectra, so nothing enters there, as
+on a free edge.
 """
 
 from __future__ import annotations
@@ -45,7 +50,8 @@ from wavebase.errors import ConfigError, WavechainError
 
 log = logging.getLogger(__name__)
 
-__all__ = ["spread_exponent", "parametric_spectra", "edge_nodes", "OpenBoundary", "parametric_boundary",
+__all__ = ["spread_exponent", "parametric_spectra", "edge_nodes", "segment_positions", "OpenBoundary",
+           "parametric_boundary",
            "open_point_spectra", "regrid_spectra", "file_boundary"]
 
 #: JONSWAP x cos^2s spectra for many points (the solver's function, under the name used here).
@@ -108,15 +114,80 @@ class OpenBoundary:
     source: str
 
 
-def _forced_nodes(grid, sides):
+def _open_sides(grid):
+    return [s for s in ("west", "east", "south", "north")
+            if not ((grid.periodic_x and s in ("west", "east")) or (grid.periodic_y and s in ("south", "north")))]
+
+
+def _distance_m(lon1, lat1, lon2, lat2):
+    """Great-circle distance (m; haversine on a sphere of radius 6371 km)."""
+    p1, p2 = np.deg2rad(lat1), np.deg2rad(lat2)
+    a = (np.sin((p2 - p1) / 2) ** 2
+         + np.cos(p1) * np.cos(p2) * np.sin(np.deg2rad(np.asarray(lon2) - np.asarray(lon1)) / 2) ** 2)
+    return 2.0 * 6371e3 * np.arcsin(np.sqrt(np.clip(a, 0.0, 1.0)))
+
+
+def segment_positions(grid, segments) -> dict:
+    """Positions along each open grid edge (a boolean mask over :func:`edge_nodes`) that the
+    boundary segments cover, as SWAN's ``BOUNDSPEC SEGMENT XY`` does: each segment is a list of
+    (lon, lat) points in degrees; every two consecutive points go to their nearest nodes on one
+    grid edge and force the nodes between them, both included. A point farther than 1.5 cells
+    (the edge's largest node spacing) from the edge, or two consecutive points that are not on
+    one edge (a corner needs its own point), is refused.
+
+    Raises
+    ------
+    ConfigError
+        Naming the segment and point.
+    """
+    masks = {}
+    sides = _open_sides(grid)
+    lon, lat = grid.lon.ravel(), grid.lat.ravel()
+    for k, points in enumerate(segments):
+        for m in range(len(points) - 1):
+            (lon1, lat1), (lon2, lat2) = points[m], points[m + 1]
+            best = None
+            for side in sides:
+                e = edge_nodes(grid, side)
+                d1 = _distance_m(lon[e], lat[e], lon1, lat1)
+                d2 = _distance_m(lon[e], lat[e], lon2, lat2)
+                i1, i2 = int(np.argmin(d1)), int(np.argmin(d2))
+                spacing = float(np.max(_distance_m(lon[e][:-1], lat[e][:-1], lon[e][1:], lat[e][1:])))
+                worst = max(d1[i1], d2[i2]) / spacing
+                if best is None or worst < best[0]:
+                    best = (worst, side, i1, i2, d1[i1], d2[i2], spacing)
+            worst, side, i1, i2, r1, r2, spacing = best
+            if worst > 1.5:
+                far = (m, lon1, lat1, r1) if r1 >= r2 else (m + 1, lon2, lat2, r2)
+                raise ConfigError(
+                    f"[boundary] segments[{k}]: point {far[0]} (lon {far[1]:.4f}, lat {far[2]:.4f}) is "
+                    f"{far[3] / 1e3:.1f} km from the {side} edge ({spacing / 1e3:.1f} km between its nodes), "
+                    f"the nearest open edge for points {m} and {m + 1}; a segment runs along one grid edge "
+                    "between consecutive points (add the corner as a point of its own)")
+            mask = masks.setdefault(side, np.zeros(edge_nodes(grid, side).size, bool))
+            mask[min(i1, i2):max(i1, i2) + 1] = True
+    return masks
+
+
+def _forced_nodes(grid, sides, segments=()):
+    """The wet forced nodes, and per forced side the mask of its forced positions."""
     if grid.lon is None:
         raise ConfigError("boundary spectra: the grid has no lon/lat (build it with Grid.from_lonlat)")
     for side in sides:
         if (grid.periodic_x and side in ("west", "east")) or (grid.periodic_y and side in ("south", "north")):
             raise ConfigError(f"[boundary] sides: {side} is a periodic edge of the grid, not an open one")
+    forced = {side: np.ones(edge_nodes(grid, side).size, bool) for side in sides}
+    for side, mask in segment_positions(grid, segments).items():
+        forced[side] = forced.get(side, mask) | mask
     wet = grid.wet.ravel()
-    nodes = np.unique(np.concatenate([edge_nodes(grid, s) for s in sides])) if sides else np.zeros(0, int)
-    return nodes[wet[nodes]]
+    parts = [edge_nodes(grid, side)[mask] for side, mask in forced.items()]
+    nodes = np.unique(np.concatenate(parts)) if parts else np.zeros(0, int)
+    return nodes[wet[nodes]], forced
+
+
+def _forced_text(forced) -> str:
+    return "/".join(side if mask.all() else f"{side} ({int(mask.sum())} of {mask.size} nodes)"
+                    for side, mask in forced.items())
 
 
 def _record_times(times, start, end):
@@ -128,7 +199,7 @@ def _record_times(times, start, end):
 
 
 def parametric_boundary(grid, spectral, waves, start, end, sides, gamma: float = 3.3,
-                        dspr: float = 30.0) -> OpenBoundary:
+                        dspr: float = 30.0, segments=()) -> OpenBoundary:
     """Parametric boundary spectra from ERA5-layout wave parameters (module docstring).
 
     Parameters
@@ -137,8 +208,10 @@ def parametric_boundary(grid, spectral, waves, start, end, sides, gamma: float =
     spectral : hindcast.spectral.SpectralGrid
     waves : xarray.Dataset from :func:`hindcast.boundary_forcing.open_era5_waves`
     start, end : datetime64, the run period (the file must cover it)
-    sides : sequence of "north", "south", "east", "west"
+    sides : sequence of "north", "south", "east", "west", forced whole
     gamma : float, JONSWAP peak enhancement (>= 1); dspr : float, directional spread (deg).
+    segments : sequence of lists of (lon, lat) points, forced in part (:func:`segment_positions`);
+        the other nodes of a side forced only in part get no incoming energy, as a free edge.
 
     Raises
     ------
@@ -146,7 +219,7 @@ def parametric_boundary(grid, spectral, waves, start, end, sides, gamma: float =
         The wave file does not cover the period or region, or is masked all around.
     """
     spread_s = spread_exponent(dspr)
-    nodes = _forced_nodes(grid, sides)
+    nodes, forced = _forced_nodes(grid, sides, segments)
     source = waves.attrs.get("source", "waves")
     if nodes.size == 0:
         return OpenBoundary({}, nodes, 0, source)
@@ -162,12 +235,12 @@ def parametric_boundary(grid, spectral, waves, start, end, sides, gamma: float =
     dr[:, nodes] = np.asarray(params["dir"].values, float)
     conv = np.rad2deg(grid.convergence.ravel())
     series = {}
-    for side in sides:
+    for side in forced:  # positions off a segment keep Hs = 0: nothing enters there
         e = edge_nodes(grid, side)
         series[side] = BoundarySeries.jonswap(spectral, times, hs[:, e], tp[:, e], dr[:, e], spread_s, gamma,
                                               grid_rotation_deg=conv[e], hs_max=np.maximum(0.5 * depth[e], 0.0))
     log.info("boundary: %d node(s) on %s forced by %s (%d filled from the nearest sea point)",
-             nodes.size, "/".join(sides), source, filled)
+             nodes.size, _forced_text(forced), source, filled)
     return OpenBoundary(series, nodes, filled, source)
 
 
@@ -232,7 +305,7 @@ def _finite_sites(efth, lon, lat, times, source):
     return efth[:, ~empty], lon[~empty], lat[~empty]
 
 
-def file_boundary(grid, spectral, spectra, start, end, sides) -> OpenBoundary:
+def file_boundary(grid, spectral, spectra, start, end, sides, segments=()) -> OpenBoundary:
     """Boundary spectra from point spectra in a wavespectra-readable file.
 
     Each boundary node takes the inverse-distance mean of the two nearest sites of the
@@ -251,7 +324,7 @@ def file_boundary(grid, spectral, spectra, start, end, sides) -> OpenBoundary:
     WavechainError
         The file does not cover the run's times.
     """
-    nodes = _forced_nodes(grid, sides)
+    nodes, forced = _forced_nodes(grid, sides, segments)
     source = spectra.attrs.get("source", "spectra")
     start, end = np.datetime64(start, "ns"), np.datetime64(end, "ns")
     t_src = np.asarray(spectra["time"].values, "datetime64[ns]")
@@ -279,7 +352,7 @@ def file_boundary(grid, spectral, spectra, start, end, sides) -> OpenBoundary:
     weights[nodes] = w_nodes  # land edge nodes keep zero weight: zero spectra
     series = {side: BoundarySeries(t_src[keep], np.einsum("bs,tsfd->tbfd", weights[edge_nodes(grid, side)],
                                                           site_spectra))
-              for side in sides}
+              for side in forced}
     log.info("boundary: %d node(s) on %s forced by %d point spectra from %s", nodes.size,
-             "/".join(sides), lon_s.size, source)
+             _forced_text(forced), lon_s.size, source)
     return OpenBoundary(series, nodes, 0, source)

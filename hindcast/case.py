@@ -25,7 +25,10 @@ grid anchored at the region centre), depth ("sample"|"mean"), min_depth (m).
 ``[spectral]`` fmin, fmax (Hz), nfreq, ndir. ``[period]`` start, end, timestep (s), spinup
 (s), output_interval (s), restart_interval (s; default 6 h). ``[boundary]`` source ("parametric": JONSWAP
 from ERA5 wave parameters | "spectra": point spectra read by wavespectra ``read_<reader>`` |
-"none"), reader, gamma, dspr (deg), land_fill ("nearest"), sides. ``[physics]`` the source
+"none"), reader, gamma, dspr (deg), land_fill ("nearest"), sides (whole edges forced; default all four),
+segments (parts of edges forced, as SWAN's ``BOUNDSPEC SEGMENT XY``: a list of segments, each a list
+of [lon, lat] points along one grid edge; ``sides = []`` with segments forces only those;
+:func:`hindcast.boundary_spectra.segment_positions`). ``[physics]`` the source
 terms (names from :data:`hindcast.sources.REGISTRY`, or "none"): SWAN 41.51's GEN3 KOMEN set
 (``wind = "komen"``, ``whitecapping = "komen"``; GEN3 WESTHUYSEN is ``wind = "yan"``,
 ``whitecapping = "westhuysen"``),
@@ -215,6 +218,7 @@ class BoundaryConfig:
     dspr: float = 30.0
     land_fill: str = "nearest"
     sides: tuple[str, ...] = SIDES
+    segments: tuple[tuple[tuple[float, float], ...], ...] = ()
 
     def __post_init__(self):
         if self.source not in ("parametric", "spectra", "none"):
@@ -230,6 +234,14 @@ class BoundaryConfig:
         if bad or len(set(self.sides)) != len(self.sides):
             raise ConfigError(f"[boundary] sides: expected distinct names from {', '.join(SIDES)}, "
                               f"got {list(self.sides)}")
+        for k, points in enumerate(self.segments):
+            if len(points) < 2:
+                raise ConfigError(f"[boundary] segments[{k}]: expected at least two [lon, lat] points (degrees), "
+                                  f"got {[list(p) for p in points]}")
+            for m, (lon, lat) in enumerate(points):
+                if not (-180.0 <= lon <= 360.0 and -90.0 <= lat <= 90.0):
+                    raise ConfigError(f"[boundary] segments[{k}][{m}]: expected [lon, lat] in degrees "
+                                      f"(lon -180..360, lat -90..90), got [{lon}, {lat}]")
 
 
 def _term_names(slot):
@@ -433,6 +445,7 @@ def case_to_mapping(case: Case) -> dict:
     """The case as a plain nested dict (points as a list of tables)."""
     data = dataclasses.asdict(case)
     data["boundary"]["sides"] = list(data["boundary"]["sides"])
+    data["boundary"]["segments"] = [[list(p) for p in seg] for seg in data["boundary"]["segments"]]
     return data
 
 

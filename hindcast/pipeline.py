@@ -179,10 +179,11 @@ def build(case: Case) -> Setup:
         waves = boundary_forcing.open_era5_waves(case.files.boundary, gamma=case.boundary.gamma)
         with _nodes_beyond_region(case, nodes):
             boundary = parametric_boundary(grid, spectral, waves, per.t0, t_end, case.boundary.sides,
-                                           case.boundary.gamma, case.boundary.dspr)
+                                           case.boundary.gamma, case.boundary.dspr, case.boundary.segments)
     elif case.boundary.source == "spectra":
         points = open_point_spectra(case.files.boundary, case.boundary.reader)
-        boundary = file_boundary(grid, spectral, points, per.t0, t_end, case.boundary.sides)
+        boundary = file_boundary(grid, spectral, points, per.t0, t_end, case.boundary.sides,
+                                 case.boundary.segments)
     model = Model(grid, spectral, physics=case.physics.source_terms(), wind=wind,
                   boundary=None if boundary is None else boundary.series,
                   refraction=case.physics.refraction, max_cfl=case.numerics.max_cfl,

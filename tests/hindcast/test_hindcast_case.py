@@ -37,6 +37,11 @@ def test_sample_case_resolves_every_default_and_round_trips():
     assert resolved["period"]["output_interval"] == 3600.0 and resolved["period"]["restart_interval"] == 21600.0
     assert resolved["physics"]["quadruplets"] == "dia" and resolved["numerics"]["max_cfl"] == 20.0
     assert resolved["boundary"]["sides"] == ["north", "south", "east", "west"]
+    assert resolved["boundary"]["segments"] == []
+    # boundary segments (lists of [lon, lat] points) round-trip too
+    segmented = load_case(SAMPLE, {"boundary.sides": [], "boundary.segments": [[[11.5, 36.6], [11.5, 37.2]]]})
+    assert case_from_mapping(tomllib.loads(dump_case(segmented)), "/", "resolved") == segmented
+    assert segmented.boundary.segments == (((11.5, 36.6), (11.5, 37.2)),)
 
 
 @pytest.mark.parametrize("table, key", [("grid", "dxx"), ("physics", "whitecaping"), ("period", "stop")])

@@ -190,6 +190,53 @@ def test_boundary_forcing_feeds_the_edges_and_counts_land_fill(caplog):
                                   held_at_nodes(setup, 3600.0)[i, :, d].T)
 
 
+def test_a_boundary_segment_forces_only_its_part_of_the_edge(caplog):
+    """SWAN's BOUNDSPEC SEGMENT XY: with ``sides = []`` and one segment along the west edge,
+    only the wet west nodes between the segment's ends hold spectra; the rest of that edge and
+    the other edges let nothing in."""
+    base = {**OVERRIDES, "period.end": "2019-11-12T01:00:00"}
+    grid = build(load_case(SAMPLE, base)).grid
+    west = edge_nodes(grid, "west")
+    lon, lat = grid.lon.ravel()[west], grid.lat.ravel()[west]
+    j1, j2 = grid.ny // 3, 2 * grid.ny // 3
+    # end points a fifth of a cell off the nodes, given north to south: order does not matter
+    points = [[float(lon[j2]) - 0.01, float(lat[j2]) + 0.2 * float(lat[1] - lat[0])],
+              [float(lon[j1]) + 0.01, float(lat[j1]) - 0.2 * float(lat[1] - lat[0])]]
+    with caplog.at_level(logging.INFO, logger="hindcast.boundary_spectra"):
+        setup = build(load_case(SAMPLE, {**base, "boundary.sides": [], "boundary.segments": [points]}))
+    b = setup.boundary
+    expected = west[j1:j2 + 1][setup.grid.wet.ravel()[west[j1:j2 + 1]]]
+    np.testing.assert_array_equal(b.nodes, expected)
+    assert set(b.series) == {"west"} and f"west ({j2 - j1 + 1} of {grid.ny} nodes)" in caplog.text
+    series = b.series["west"]
+    outside = np.ones(grid.ny, bool)
+    outside[j1:j2 + 1] = False
+    assert np.all(series.hs[:, outside] == 0.0) and np.all(series.hs[:, ~outside & grid.wet[:, 0]] > 0.0)
+    # the whole west side gives the same spectra on the segment's nodes
+    whole = build(load_case(SAMPLE, {**base, "boundary.sides": ["west"]})).boundary.series["west"]
+    np.testing.assert_array_equal(series.hs[:, ~outside], whole.hs[:, ~outside])
+
+
+def test_a_boundary_segment_off_the_edge_or_round_a_corner_is_refused():
+    base = {**OVERRIDES, "period.end": "2019-11-12T01:00:00"}
+    grid = build(load_case(SAMPLE, base)).grid
+    lon, lat = grid.lon, grid.lat
+    inland = [[float(lon[2, 5]), float(lat[2, 5])], [float(lon[grid.ny - 3, 5]), float(lat[grid.ny - 3, 5])]]
+    with pytest.raises(ConfigError, match=r"segments\[0\]: point 0 .* km from the west edge"):
+        build(load_case(SAMPLE, {**base, "boundary.sides": [], "boundary.segments": [inland]}))
+    corner = [[float(lon[grid.ny // 2, 0]), float(lat[grid.ny // 2, 0])],
+              [float(lon[0, grid.nx // 2]), float(lat[0, grid.nx // 2])]]  # west edge to south edge
+    with pytest.raises(ConfigError, match="add the corner as a point of its own"):
+        build(load_case(SAMPLE, {**base, "boundary.sides": [], "boundary.segments": [corner]}))
+    round_corner = [corner[0], [float(lon[0, 0]), float(lat[0, 0])], corner[1]]
+    b = build(load_case(SAMPLE, {**base, "boundary.sides": [], "boundary.segments": [round_corner]})).boundary
+    assert set(b.series) == {"west", "south"}
+    with pytest.raises(ConfigError, match=r"segments\[0\]: expected at least two \[lon, lat\] points"):
+        load_case(SAMPLE, {**base, "boundary.segments": [[[12.0, 37.0]]]})
+    with pytest.raises(ConfigError, match=r"segments\[0\]\[1\]: expected \[lon, lat\] in degrees"):
+        load_case(SAMPLE, {**base, "boundary.segments": [[[12.0, 37.0], [12.0, 137.0]]]})
+
+
 def test_boundary_restores_edge_wave_height(tmp_path):
     """The seed study lost Hs at its open edges: with boundary forcing the west-edge Hs
     follows ERA5 (within 30 %), without it the upwind edge stays near calm."""
