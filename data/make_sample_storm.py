@@ -20,7 +20,11 @@ What is made
   land NaN as _FillValue, int16 packed), for the open boundaries.
 * ``buoy_mazara.nc``: a buoy record in the Copernicus Marine in-situ layout (``TIME``,
   ``VHM0``, ``VTPK``, ``VTM02``, ``VTM10``, ``VMDR`` and ``*_QC``), half-hourly, at the
-  position of the RON Mazara del Vallo buoy (37.518 N, 12.533 E, ~85 m).
+  position of the RON Mazara del Vallo buoy (37.518 N, 12.533 E, ~85 m), and its
+  anemometer's ``WSPD``, ``WDIR`` on a second ``DEPTH`` level, ``DEPH = -4`` m (4 m above the
+  sea, the Copernicus convention for sensors above the surface): the storm's 10 m wind at the
+  buoy taken down to 4 m by the power law with exponent 0.11 (Hsu, Meindl & Gilhousen 1994),
+  with 6 % log-normal noise on the speed and 10 deg on the direction, and one spike flagged 4.
 
 Independence of the buoy from the model
 ---------------------------------------
@@ -338,10 +342,25 @@ def buoy_series(rng):
     return times, series, hs, tp
 
 
+ANEMOMETER_HEIGHT = 4.0  # m above the sea
+WIND_POWER_EXPONENT = 0.11  # Hsu, Meindl & Gilhousen (1994), open sea
+
+
+def anemometer_series(rng, times):
+    """WSPD (m/s at ANEMOMETER_HEIGHT) and WDIR (deg, from) at the buoy at ``times``."""
+    hours = (times - START) / np.timedelta64(1, "h")
+    speed, direction = point_wind(hours, [BUOY["lon"]], [BUOY["lat"]])
+    n = times.size
+    at_height = speed[:, 0] * (ANEMOMETER_HEIGHT / 10.0) ** WIND_POWER_EXPONENT
+    return {"WSPD": np.round(at_height * np.exp(rng.normal(0.0, 0.06, n)), 1),
+            "WDIR": np.round((direction[:, 0] + rng.normal(0.0, 10.0, n)) % 360.0, 0)}
+
+
 def write_buoy(out: Path):
     rng = np.random.default_rng(SEED)
     times, series, hs_clean, tp_clean = buoy_series(rng)
     n = times.size
+    wind = anemometer_series(rng, times)  # drawn after the waves: their values do not move
     qc = {name: np.ones(n, "int8") for name in series}
     # a few realistic defects: spikes flagged bad (4), gaps flagged missing (9), a couple of
     # values flagged probably good (2, kept by the reader)
@@ -364,18 +383,30 @@ def write_buoy(out: Path):
              "VTM10": ("Spectral moments (-1,0) wave period (Tm-10)", "s",
                        "sea_surface_wave_mean_period_from_variance_spectral_density_inverse_frequency_moment"),
              "VMDR": ("Mean wave direction from (Mdir)", "degree", "sea_surface_wave_from_direction")}
+    names.update({"WSPD": ("Horizontal wind speed", "m s-1", "wind_speed"),
+                  "WDIR": ("Wind from direction relative true north", "degree", "wind_from_direction")})
+    wind_qc = {name: np.ones(n, "int8") for name in wind}
+    wind["WSPD"][12] *= 3.0
+    wind_qc["WSPD"][12] = 4
     data = {}
-    for name, values in series.items():
+    # level 0: the wave sensor at the surface; level 1: the anemometer, DEPH < 0 (above the sea)
+    for name, values in {**series, **wind}.items():
         long_name, units, standard = names[name]
-        data[name] = (("TIME", "DEPTH"), values.astype("float32")[:, None],
+        level = 1 if name in wind else 0
+        column = np.full((n, 2), np.nan, "float32")
+        column[:, level] = values
+        flags = np.full((n, 2), 9, "int8")
+        flags[:, level] = (wind_qc if name in wind else qc)[name]
+        data[name] = (("TIME", "DEPTH"), column,
                       {"long_name": long_name, "units": units, "standard_name": standard,
                        "ancillary_variables": f"{name}_QC"})
-        data[f"{name}_QC"] = (("TIME", "DEPTH"), qc[name][:, None],
+        data[f"{name}_QC"] = (("TIME", "DEPTH"), flags,
                               {"long_name": "quality flag",
                                "conventions": "Copernicus Marine In Situ reference table 2",
                                "flag_values": np.arange(10, dtype="int8"), "flag_meanings": FLAG_MEANINGS})
-    data["DEPH"] = (("TIME", "DEPTH"), np.zeros((n, 1), "float32"),
-                    {"long_name": "Depth", "units": "m", "positive": "down"})
+    deph = np.zeros((n, 2), "float32")
+    deph[:, 1] = -ANEMOMETER_HEIGHT
+    data["DEPH"] = (("TIME", "DEPTH"), deph, {"long_name": "Depth", "units": "m", "positive": "down"})
     data["TIME_QC"] = ("TIME", np.ones(n, "int8"), {"long_name": "quality flag",
                                                     "flag_values": np.arange(10, dtype="int8"),
                                                     "flag_meanings": FLAG_MEANINGS})
@@ -393,8 +424,8 @@ def write_buoy(out: Path):
                                      "along the synthetic storm wind, with noise and QC flags; not a measurement "
                                      "and not computed with wavechain's hindcast",
                            "random_seed": SEED})
-    enc = {name: {"_FillValue": np.float32(9.96921e36)} for name in series}
-    enc.update({f"{name}_QC": {"_FillValue": np.int8(-127)} for name in series})
+    enc = {name: {"_FillValue": np.float32(9.96921e36)} for name in {**series, **wind}}
+    enc.update({f"{name}_QC": {"_FillValue": np.int8(-127)} for name in {**series, **wind}})
     enc["TIME"] = {"units": "days since 1950-01-01T00:00:00Z", "dtype": "float64", "calendar": "standard"}
     write_netcdf(ds, out / "buoy_mazara.nc", encoding=enc)
     return ds, hs_clean, tp_clean

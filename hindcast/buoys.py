@@ -2,9 +2,11 @@
 
 Every reader returns a :class:`BuoyRecord`: a pandas DataFrame indexed by UTC time with
 columns ``hs`` (m), ``tp`` (s), ``tm02`` (s), ``dir`` (nautical degrees, coming from,
-clockwise from true north) and, when the file has it, ``tm10`` (s), plus the site name and
-position and a count of every value dropped and why. Missing and flagged values are
-dropped (NaN in the frame) and counted, never used.
+clockwise from true north) and, when the file has them, ``tm10`` (s) and the anemometer's
+``wspd`` (m/s, at the anemometer's height) and ``wdir`` (nautical degrees, coming from), plus
+the site name and position, the anemometer height when the file states it, and a count of
+every value dropped and why. Missing and flagged values are dropped (NaN in the frame) and
+counted, never used.
 
 Layouts (docs/conventions.md):
 
@@ -12,11 +14,15 @@ Layouts (docs/conventions.md):
   ``VMDR`` (``VAVH`` for the height and ``VTZA`` for Tm02 where the spectral ones are
   absent), QC flags ``<VAR>_QC`` (OceanSITES/Copernicus scale: 0 no QC, 1 good, 2
   probably good, 3 bad but correctable, 4 bad, 5 changed, 7 nominal, 8 interpolated,
-  9 missing). Flags 1 and 2 are kept by default.
+  9 missing). Flags 1 and 2 are kept by default. The anemometer's ``WSPD``, ``WDIR`` are read
+  from the ``DEPTH`` level that holds them, whose ``DEPH`` (positive down, so negative above
+  the sea) gives the anemometer height.
 * NDBC standard meteorological text: ``#YY MM DD hh mm ... WVHT DPD APD MWD ...``, with
   99.00 / 999 (or ``MM``) for missing. APD is the average (zero-crossing, m0/m2) period,
-  hence ``tm02``; MWD is the direction at the dominant period.
-* Plain CSV with a header ``time,hs,tp,tm02,dir`` (times UTC; ISO 8601).
+  hence ``tm02``; MWD is the direction at the dominant period; WSPD, WDIR the wind (the
+  anemometer height is station metadata, not in the file).
+* Plain CSV with a header ``time,hs,tp,tm02,dir`` (times UTC; ISO 8601), optionally ``tm10``,
+  ``wspd``, ``wdir``.
 """
 
 from __future__ import annotations
@@ -39,11 +45,13 @@ COPERNICUS = {"VHM0": "hs", "VTPK": "tp", "VTM02": "tm02", "VTM10": "tm10", "VMD
 #: height of the highest third of the waves (H1/3, a few per cent below Hm0 in deep water,
 #: Forristall 1978), for hs; VTZA, the mean zero-crossing period (Tz ~ Tm02), for tm02.
 COPERNICUS_FALLBACK = {"VAVH": ("VHM0", "hs"), "VTZA": ("VTM02", "tm02")}
-NDBC = {"WVHT": "hs", "DPD": "tp", "APD": "tm02", "MWD": "dir"}
-NDBC_MISSING = {"WVHT": 99.0, "DPD": 99.0, "APD": 99.0, "MWD": 999.0}
+COPERNICUS_WIND = {"WSPD": "wspd", "WDIR": "wdir"}
+NDBC = {"WVHT": "hs", "DPD": "tp", "APD": "tm02", "MWD": "dir", "WSPD": "wspd", "WDIR": "wdir"}
+NDBC_MISSING = {"WVHT": 99.0, "DPD": 99.0, "APD": 99.0, "MWD": 999.0, "WSPD": 99.0, "WDIR": 999.0}
+WIND_COLUMNS = ("wspd", "wdir")
 #: Physical range of each variable; values outside are dropped as "out of range".
 VALID_RANGE = {"hs": (0.0, 30.0), "tp": (0.5, 40.0), "tm02": (0.5, 40.0), "tm10": (0.5, 40.0),
-               "dir": (0.0, 360.0)}
+               "dir": (0.0, 360.0), "wspd": (0.0, 80.0), "wdir": (0.0, 360.0)}
 ATTRS = {"hs": {"units": "m", "standard_name": "sea_surface_wave_significant_height"},
          "tp": {"units": "s", "standard_name": "sea_surface_wave_period_at_variance_spectral_density_maximum"},
          "tm02": {"units": "s",
@@ -53,7 +61,10 @@ ATTRS = {"hs": {"units": "m", "standard_name": "sea_surface_wave_significant_hei
                   "standard_name": "sea_surface_wave_mean_period_from_variance_spectral_density_"
                                    "inverse_frequency_moment"},
          "dir": {"units": "degree", "standard_name": "sea_surface_wave_from_direction",
-                 "convention": "nautical: coming from, clockwise from true north"}}
+                 "convention": "nautical: coming from, clockwise from true north"},
+         "wspd": {"units": "m s-1", "standard_name": "wind_speed", "comment": "at the anemometer height"},
+         "wdir": {"units": "degree", "standard_name": "wind_from_direction",
+                  "convention": "nautical: coming from, clockwise from true north"}}
 
 
 @dataclasses.dataclass
@@ -67,6 +78,8 @@ class BuoyRecord:
     depth : float, water depth at the site (m) if the file states it, else NaN.
     source : str, file read; layout : str, which reader.
     dropped : Counter mapping (variable, reason) to the number of values dropped.
+    anemometer_height : float, height of the wind sensor above the sea (m) if the file states
+        it, else NaN.
     """
 
     data: pd.DataFrame
@@ -77,6 +90,7 @@ class BuoyRecord:
     source: str
     layout: str
     dropped: Counter
+    anemometer_height: float = np.nan
 
     def report(self) -> str:
         """One line per variable: values kept and values dropped, by reason."""
@@ -93,7 +107,7 @@ class BuoyRecord:
         for name in ds.data_vars:
             ds[name].attrs.update(ATTRS.get(name, {}))
         ds.attrs.update(site=self.site, lon=self.lon, lat=self.lat, depth=self.depth,
-                        source=self.source, layout=self.layout)
+                        source=self.source, layout=self.layout, anemometer_height=self.anemometer_height)
         return ds
 
 
@@ -105,12 +119,13 @@ def _range_filter(frame: pd.DataFrame, dropped: Counter) -> pd.DataFrame:
         if bad.any():
             dropped[(name, f"outside {lo:g}..{hi:g}")] += int(bad.sum())
             frame.loc[bad, name] = np.nan
-    if "dir" in frame:
-        frame["dir"] = frame["dir"] % 360.0
+    for name in ("dir", "wdir"):
+        if name in frame:
+            frame[name] = frame[name] % 360.0
     return frame
 
 
-def _finish(frame, site, lon, lat, depth, source, layout, dropped) -> BuoyRecord:
+def _finish(frame, site, lon, lat, depth, source, layout, dropped, anemometer_height=np.nan) -> BuoyRecord:
     frame = _range_filter(frame, dropped)
     frame.index = pd.DatetimeIndex(frame.index).as_unit("ns")
     frame = frame.dropna(how="all").sort_index()
@@ -120,7 +135,8 @@ def _finish(frame, site, lon, lat, depth, source, layout, dropped) -> BuoyRecord
         why = ", ".join(f"{n} {r}" for (v, r), n in sorted(dropped.items()) if v == "hs") or "no records"
         raise WavechainError(f"{source}: no valid significant wave height left ({why}); "
                              "expected at least one good value")
-    record = BuoyRecord(frame, site, float(lon), float(lat), float(depth), source, layout, dropped)
+    record = BuoyRecord(frame, site, float(lon), float(lat), float(depth), source, layout, dropped,
+                        float(anemometer_height))
     log.info("%s", record.report())
     return record
 
@@ -139,6 +155,29 @@ def _copernicus_level(da, source: str) -> dict:
     log.info("%s: %s has %s; reading level %s (%d finite values)", source, da.name,
              ", ".join(f"{d}={da.sizes[d]}" for d in others), level, int(counts[best]))
     return level
+
+
+def _copernicus_values(ds, var, column, level, keep_qc, row_ok, dropped, source) -> np.ndarray:
+    """One variable at its ``DEPTH`` level, with its QC and TIME_QC flags applied (dropped
+    values counted under ``column``)."""
+    da = ds[var]
+    values = np.asarray(da.isel({d: level.get(d, 0) for d in da.dims if d != "TIME"}).values, float)
+    missing = ~np.isfinite(values)
+    if missing.any():
+        dropped[(column, "missing")] += int(missing.sum())
+    if f"{var}_QC" in ds:
+        qc_da = ds[f"{var}_QC"]
+        qc = np.asarray(qc_da.isel({d: level.get(d, 0) for d in qc_da.dims if d != "TIME"}).values)
+        qc = np.where(np.isfinite(qc.astype(float)), qc.astype(float), 9).astype(int)
+        for flag in np.unique(qc[~missing & ~np.isin(qc, keep_qc)]):
+            dropped[(column, f"QC flag {flag}")] += int((qc[~missing] == flag).sum())
+        values = np.where(np.isin(qc, keep_qc), values, np.nan)
+    else:
+        log.info("%s: %s has no %s_QC; values used unflagged", source, var, var)
+    n_time_bad = int((~row_ok & np.isfinite(values)).sum())
+    if n_time_bad:
+        dropped[(column, "TIME_QC")] += n_time_bad
+    return np.where(row_ok, values, np.nan)
 
 
 def read_copernicus(path, keep_qc=(1, 2), site=None) -> BuoyRecord:
@@ -179,30 +218,26 @@ def read_copernicus(path, keep_qc=(1, 2), site=None) -> BuoyRecord:
         columns = {}
         level = _copernicus_level(ds[height], source)
         for var in present:
-            da = ds[var]
-            values = np.asarray(da.isel({d: level.get(d, 0) for d in da.dims if d != "TIME"}).values, float)
-            missing = ~np.isfinite(values)
-            if missing.any():
-                dropped[(names[var], "missing")] += int(missing.sum())
-            if f"{var}_QC" in ds:
-                qc_da = ds[f"{var}_QC"]
-                qc = np.asarray(qc_da.isel({d: level.get(d, 0) for d in qc_da.dims if d != "TIME"}).values)
-                qc = np.where(np.isfinite(qc.astype(float)), qc.astype(float), 9).astype(int)
-                for flag in np.unique(qc[~missing & ~np.isin(qc, keep_qc)]):
-                    dropped[(names[var], f"QC flag {flag}")] += int((qc[~missing] == flag).sum())
-                values = np.where(np.isin(qc, keep_qc), values, np.nan)
-            else:
-                log.info("%s: %s has no %s_QC; values used unflagged", source, var, var)
-            n_time_bad = int((~row_ok & np.isfinite(values)).sum())
-            if n_time_bad:
-                dropped[(names[var], "TIME_QC")] += n_time_bad
-            columns[names[var]] = np.where(row_ok, values, np.nan)
+            columns[names[var]] = _copernicus_values(ds, var, names[var], level, keep_qc, row_ok, dropped, source)
+        anemometer_height = np.nan
+        if "WSPD" in ds.data_vars:  # the anemometer sits on its own DEPTH level, above the sea
+            wind_level = _copernicus_level(ds["WSPD"], source)
+            for var, column in COPERNICUS_WIND.items():
+                if var in ds.data_vars:
+                    columns[column] = _copernicus_values(ds, var, column, wind_level, keep_qc, row_ok, dropped,
+                                                         source)
+            if "DEPH" in ds.variables:
+                deph = ds["DEPH"]
+                z = np.asarray(deph.isel({d: wind_level.get(d, 0) for d in deph.dims if d != "TIME"}).values, float)
+                if np.isfinite(z).any() and np.nanmedian(z) < 0.0:
+                    anemometer_height = -float(np.nanmedian(z))
+                    log.info("%s: anemometer %.2f m above the sea (DEPH)", source, anemometer_height)
         lon = float(np.nanmedian(ds["LONGITUDE"].values)) if "LONGITUDE" in ds else np.nan
         lat = float(np.nanmedian(ds["LATITUDE"].values)) if "LATITUDE" in ds else np.nan
         depth = float(ds.attrs.get("bottom_depth", np.nan) or np.nan)
         site = site or str(ds.attrs.get("platform_code", Path(path).stem))
     frame = pd.DataFrame(columns, index=time)
-    return _finish(frame, site, lon, lat, depth, source, "Copernicus in-situ", dropped)
+    return _finish(frame, site, lon, lat, depth, source, "Copernicus in-situ", dropped, anemometer_height)
 
 
 def read_ndbc(path, site=None, lon=np.nan, lat=np.nan, depth=np.nan) -> BuoyRecord:
@@ -235,6 +270,8 @@ def read_ndbc(path, site=None, lon=np.nan, lat=np.nan, depth=np.nan) -> BuoyReco
                                 minute=table["mm"].astype(int) if "mm" in table else 0))
     dropped: Counter = Counter()
     columns = {}
+    if "WDIR" not in table and "WD" in table:  # files before 2005 call the wind direction WD
+        table = table.rename(columns={"WD": "WDIR"})
     for col, name in NDBC.items():
         if col not in table:
             continue
@@ -257,14 +294,14 @@ def read_csv(path, site=None, lon=np.nan, lat=np.nan, depth=np.nan) -> BuoyRecor
         if col not in table.columns:
             raise WavechainError(f"{source}: column {col!r} missing; expected header "
                                  f"time,hs,tp,tm02,dir, found {','.join(table.columns)}")
-    unknown = set(table.columns) - {"time", *COLUMNS, "tm10"}
+    unknown = set(table.columns) - {"time", *COLUMNS, "tm10", *WIND_COLUMNS}
     if unknown:
         raise WavechainError(f"{source}: unknown column(s) {', '.join(sorted(unknown))}; "
-                             "expected time,hs,tp,tm02,dir (tm10 optional)")
+                             "expected time,hs,tp,tm02,dir (tm10, wspd, wdir optional)")
     time = pd.to_datetime(table["time"], utc=True).dt.tz_convert(None)
     dropped: Counter = Counter()
     columns = {}
-    for name in [c for c in (*COLUMNS, "tm10") if c in table]:
+    for name in [c for c in (*COLUMNS, "tm10", *WIND_COLUMNS) if c in table]:
         values = pd.to_numeric(table[name], errors="coerce").to_numpy(float)
         dropped[(name, "missing")] += int((~np.isfinite(values)).sum())
         columns[name] = values

@@ -5,7 +5,7 @@
     wavechain hindcast CASE.toml [--out RUN_DIR] [--resume] [--set TABLE.KEY=VALUE ...]
                       [--dx M] [--hours H] [--stop-after N]
                       [--windows 31d --spinup 2d --scheduler ADDRESS|local]
-    wavechain compare RUN_DIR BUOY_FILE [--spinup DURATION] [--site NAME]
+    wavechain compare RUN_DIR BUOY_FILE [--spinup DURATION] [--site NAME] [--wind [--anemometer-height M]]
 
 DURATION (``--windows``, ``--spinup`` of both commands): ``2d``, ``10h``, ``90m``, ``600s``
 or a plain number of hours (``--spinup 10`` = ``10h``).
@@ -104,6 +104,13 @@ def run_compare(args) -> int:
                          buoy_window_s=args.buoy_window)
     print(result.markdown, end="")
     print(f"wavechain compare: wrote {result.folder}/skill.csv, skill.md and {len(result.figures)} figure(s)")
+    if args.wind:
+        from hindcast.compare import compare_wind
+
+        wind = compare_wind(args.run_dir, args.buoy, height=args.anemometer_height, profile=args.wind_profile,
+                            spinup_s=spinup, site=args.site, buoy_window_s=args.buoy_window)
+        print(wind.markdown, end="")
+        print(f"wavechain compare: wrote {wind.folder}/skill.csv, skill.md and {len(wind.figures)} figure(s)")
     return 0
 
 
@@ -154,4 +161,13 @@ def register(subparsers) -> None:
     c.add_argument("--max-distance", type=float, default=None, metavar="M",
                    help="farthest the buoy may lie from the model node, m (default: two grid cells, 5000 m if the "
                         "case gives no dx; inf = any); a buoy farther away is refused")
+    c.add_argument("--wind", action="store_true",
+                   help="also score the run's forcing wind (10 m, m/s and deg from) against the buoy's anemometer, "
+                        "into RUN_DIR/compare/<buoy>/wind/")
+    c.add_argument("--anemometer-height", type=float, default=None, metavar="M",
+                   help="with --wind: anemometer height above the sea in m (default: the file's, Copernicus DEPH; "
+                        "NDBC and CSV files state none)")
+    c.add_argument("--wind-profile", choices=("log", "power"), default="log",
+                   help="with --wind: reduction of the anemometer wind to 10 m: neutral log profile with Charnock "
+                        "roughness 0.011 (default) or the 1/7 power law")
     c.set_defaults(func=run_compare)

@@ -14,6 +14,14 @@ Writes in ``RUN_DIR/compare/<buoy>/`` (one folder per buoy, :func:`buoy_folder_n
 ``hs_map_peak.png`` (Hs over the grid at the peak at the buoy, buoy marked) and
 ``spectrum_polar.png`` (the 2-D spectrum at the buoy at that time, directions nautical
 "coming from", true north up).
+
+With ``--wind`` (:func:`compare_wind`) the run's forcing wind (its case's ``[files] wind``,
+the 10 m wind, bilinear at the buoy's position) is scored against the buoy's anemometer,
+reduced to 10 m by the neutral log profile with Charnock roughness or the 1/7 power law
+(:mod:`hindcast.wind_profile`) from the anemometer height the file states (Copernicus
+``DEPH``) or the one given: speed (bias, RMSE, SI, r) and direction (bias, circular RMSE),
+in ``RUN_DIR/compare/<buoy>/wind/`` (``skill.csv``, ``skill.md``, ``timeseries.png``,
+``scatter.png``).
 """
 
 from __future__ import annotations
@@ -36,7 +44,7 @@ from wavebase.files import atomic_path
 
 log = logging.getLogger(__name__)
 
-__all__ = ["CompareResult", "compare_run", "model_frame"]
+__all__ = ["CompareResult", "compare_run", "compare_wind", "model_frame", "model_wind"]
 
 VARIABLES = ("hs", "tp", "tm02", "dir")
 LABELS = {"hs": "Hs (m)", "tp": "Tp (s)", "tm02": "Tm02 (s)", "dir": "Dir (deg, from)"}
@@ -286,4 +294,131 @@ def _polar(spectra, site, peak, path):
     hs = 4.0 * np.sqrt(np.trapezoid(sp["efth"].values.sum(axis=1) * ddir, sp["freq"].values))
     fig = polar_spectrum_figure(sp["freq"].values, sp["dir"].values, sp["efth"].values,
                                 f"{site} {str(peak)[:16]} UTC, Hs = {hs:.2f} m")
+    return _save(fig, path)
+
+
+# ---------------------------------------------------------------------------------- wind
+WIND_VARIABLES = ("wspd", "wdir")
+
+
+def model_wind(case: dict, lon: float, lat: float) -> pd.DataFrame:
+    """The forcing wind of a run at one point: ``wspd`` (10 m speed, m/s) and ``wdir``
+    (nautical, coming from) at the wind file's times within the run period, from the run's
+    resolved case (a dict) and its ``[files] wind`` (bilinear in space,
+    :func:`hindcast.forcing.wind_on_grid`)."""
+    from hindcast import forcing
+
+    path = Path(case["files"]["wind"])
+    if not path.is_file():
+        raise WavechainError(f"{path}: the run's wind file ([files] wind of its case.toml) is not there")
+    start, end = np.datetime64(case["period"]["start"], "ns"), np.datetime64(case["period"]["end"], "ns")
+    grid_wind = forcing.wind_on_grid(forcing.open_era5_wind(path), np.array([[lon]]), np.array([[lat]]), start, end)
+    u, v = grid_wind["u10"].values[:, 0, 0], grid_wind["v10"].values[:, 0, 0]
+    frame = pd.DataFrame({"wspd": np.hypot(u, v), "wdir": np.rad2deg(np.arctan2(-u, -v)) % 360.0},
+                         index=pd.DatetimeIndex(grid_wind["time"].values, name="time"))
+    return frame[(frame.index >= pd.Timestamp(start)) & (frame.index <= pd.Timestamp(end))]
+
+
+def compare_wind(run_dir, buoy_path, height: float | None = None, profile: str = "log",
+                 spinup_s: float | None = None, site: str | None = None, figures: bool = True,
+                 buoy_window_s: float | None = None) -> CompareResult:
+    """Score the run's forcing wind against the buoy's anemometer (module docstring).
+
+    ``height`` (m): the anemometer height above the sea, overriding the file's (needed where
+    the file states none, as NDBC's); ``profile``: ``"log"`` or ``"power"``
+    (:func:`hindcast.wind_profile.wind_at_10m`); the other arguments as :func:`compare_run`'s.
+
+    Raises
+    ------
+    WavechainError
+        No wind in the buoy file, no anemometer height, a height out of range, no wind record
+        after the spin-up, or the run's wind file missing.
+    """
+    from hindcast.wind_profile import wind_at_10m
+
+    run_dir = Path(run_dir)
+    case_path = run_dir / OUTPUT_NAMES["case"]
+    case = load_toml(case_path)
+    start = np.datetime64(case["period"]["start"], "ns")
+    spinup = float(case["period"].get("spinup", 0.0)) if spinup_s is None else float(spinup_s)
+    points = _open(run_dir / OUTPUT_NAMES["points"])
+    _check_same_case(points, case_path)
+    record = buoys.read_buoy(buoy_path)
+    if "wspd" not in record.data or record.data["wspd"].notna().sum() == 0:
+        raise WavechainError(f"{buoy_path}: no anemometer wind (WSPD / wspd) in the buoy file; --wind needs it")
+    z = record.anemometer_height if height is None else float(height)
+    if not np.isfinite(z):
+        raise WavechainError(f"{buoy_path}: the file states no anemometer height; give it with "
+                             "--anemometer-height M (m above the sea)")
+    site = _choose_site(points, record, site)
+    sel = points.sel(site=site)
+    lon = record.lon if np.isfinite(record.lon) else float(sel["node_lon"])
+    lat = record.lat if np.isfinite(record.lat) else float(sel["node_lat"])
+    model = model_wind(case, lon, lat)
+    obs = record.data[[c for c in WIND_VARIABLES if c in record.data]].copy()
+    obs["wspd"] = wind_at_10m(obs["wspd"].to_numpy(float), z, profile)
+    interval = (model.index[1] - model.index[0]).total_seconds() if len(model) > 1 else 3600.0
+    window = interval if buoy_window_s is None else float(buoy_window_s)
+    if not window >= 0.0:
+        raise WavechainError(f"--buoy-window: expected a window >= 0 s, got {buoy_window_s}")
+    if window > 0.0:
+        obs = skill.centred_means(obs, model.index, pd.Timedelta(seconds=window))
+    tolerance = pd.Timedelta(seconds=max(interval, 1800.0))
+    table = skill.compare_records(model, obs, site, WIND_VARIABLES, spinup=pd.Timedelta(seconds=spinup),
+                                  start=start, tolerance=tolerance)
+    folder = run_dir / "compare" / buoy_folder_name(record.site, buoy_path) / "wind"
+    method = ("neutral log profile, Charnock 0.011" if profile == "log" else "power law, exponent 1/7")
+    source = "given" if height is not None else "from the file"
+    note = (f"Model: the run's forcing wind at 10 m ({Path(case['files']['wind']).name}) at lon {lon:.4f}, "
+            f"lat {lat:.4f}. Buoy: anemometer at {z:g} m ({source}), reduced to 10 m by the {method}"
+            + (f", averaged over {window / 60:g} min windows centred on the model times." if window > 0
+               else ", raw samples."))
+    skill.write_skill(table, folder, note)
+    markdown = skill.to_markdown(table) + f"\n{note}\n"
+    peak = np.datetime64(model["wspd"].idxmax(), "ns")
+    result = CompareResult(folder, table, markdown, site, peak)
+    if figures:
+        import matplotlib
+
+        matplotlib.use("Agg", force=False)
+        t_skill = start + np.timedelta64(int(round(spinup * 1e9)), "ns")
+        result.figures = [_wind_timeseries(model, obs, site, t_skill, z, folder / "timeseries.png"),
+                          _wind_scatter(model, obs, site, spinup, start, tolerance, folder / "scatter.png")]
+    return result
+
+
+def _wind_timeseries(model, obs, site, t_skill, height, path):
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(2, 1, figsize=(9, 5.5), sharex=True)
+    for ax, v, label in zip(axes, WIND_VARIABLES, ("U10 (m/s)", "Wind dir (deg, from)")):
+        ax.plot(model.index, model[v], "-", color="tab:blue", label="model forcing (10 m)")
+        ax.plot(obs.index, obs[v], ".", color="k", ms=4,
+                label=f"buoy, {height:g} m reduced to 10 m" if v == "wspd" else "buoy")
+        ax.axvline(t_skill, color="0.6", ls="--", lw=0.8)
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3)
+    axes[0].legend(loc="best", fontsize=8)
+    axes[0].set_title(f"{site}: forcing wind against the anemometer (dashed: end of spin-up)")
+    fig.autofmt_xdate()
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def _wind_scatter(model, obs, site, spinup, start, tolerance, path):
+    import matplotlib.pyplot as plt
+
+    m, o = skill.colocate(model[["wspd"]], obs[["wspd"]], spinup=pd.Timedelta(seconds=spinup),
+                          start=start, tolerance=tolerance)
+    fig, ax = plt.subplots(figsize=(4.8, 4.5))
+    ax.plot(o["wspd"], m["wspd"], "o", ms=4, alpha=0.7)
+    top = float(np.nanmax([o["wspd"].max(), m["wspd"].max(), 1.0])) * 1.05
+    ax.plot([0, top], [0, top], "k-", lw=0.8)
+    ax.set_xlim(0, top)
+    ax.set_ylim(0, top)
+    ax.set_xlabel("buoy U10 (m/s)")
+    ax.set_ylabel("model forcing U10 (m/s)")
+    ax.set_title(f"{site}: 10 m wind speed")
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
     return _save(fig, path)

@@ -29,7 +29,7 @@ from wavebase.errors import WavechainError
 from wavebase.files import write_text
 
 TABLE_COLUMNS = ("site", "variable", "n", "bias", "rmse", "si", "r", "willmott")
-CIRCULAR_VARIABLES = ("dir",)
+CIRCULAR_VARIABLES = ("dir", "wdir")  # wave and wind directions, nautical degrees
 
 
 def _pairs(model, obs):
@@ -141,7 +141,7 @@ def colocate(model: pd.Series | pd.DataFrame, obs: pd.Series | pd.DataFrame, met
     model, obs : pandas objects indexed by time (UTC).
     method : {"interp", "nearest"}
         ``"interp"``: model linearly interpolated in time to each observation time inside
-        the model period (directions in column ``dir`` through sin/cos). ``"nearest"``: the
+        the model period (directions, :data:`CIRCULAR_VARIABLES`, through sin/cos). ``"nearest"``: the
         nearest model time within ``tolerance``.
     tolerance : str or Timedelta, for ``"nearest"``; also the largest gap ``"interp"``
         bridges (observations farther than this from any model time are dropped).
@@ -196,8 +196,8 @@ def colocate(model: pd.Series | pd.DataFrame, obs: pd.Series | pd.DataFrame, met
 def centred_means(obs: pd.DataFrame, times, window) -> pd.DataFrame:
     """Buoy samples averaged over windows of length ``window`` centred on ``times``.
 
-    For each time t the mean of the samples in [t - window/2, t + window/2) (directions in
-    column ``dir`` as the direction of the mean unit vector), NaN samples left out; a time
+    For each time t the mean of the samples in [t - window/2, t + window/2) (directions,
+    :data:`CIRCULAR_VARIABLES`, as the direction of the mean unit vector), NaN samples left out; a time
     with no sample in its window is dropped. This is the usual reduction of a buoy's
     10-30 min records to a model's hourly output before scoring: the model value is a
     spectral mean, and a raw sample carries the sampling variability of a 20-30 min record
@@ -240,7 +240,7 @@ def skill_table(pairs) -> pd.DataFrame:
     si, r, willmott.
 
     ``pairs`` is an iterable of ``(site, variable, model_values, obs_values)``; the
-    variable ``dir`` is scored with circular statistics.
+    directions (:data:`CIRCULAR_VARIABLES`: ``dir``, ``wdir``) are scored with circular statistics.
     """
     rows = []
     for site, variable, m, o in pairs:

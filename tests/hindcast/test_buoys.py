@@ -115,15 +115,16 @@ def test_ndbc_stdmet_missing_99_999(tmp_path):
     path.write_text(NDBC_TEXT)
     rec = buoys.read_buoy(path, lon=-89.6, lat=25.9)
     assert rec.layout == "NDBC stdmet"
-    # the 00:30 record is missing throughout and is dropped as a row
-    np.testing.assert_allclose(rec.data["hs"].values, [1.2, 1.4, 1.55])
-    np.testing.assert_allclose(rec.data["tp"].values, [7.0, 7.5, np.nan])
-    np.testing.assert_allclose(rec.data["tm02"].values, [5.1, np.nan, 5.6])
-    np.testing.assert_allclose(rec.data["dir"].values, [275, np.nan, 285])
+    # the 00:30 record has no wave value (its wind is kept, with NaN waves)
+    waves = rec.data.dropna(subset=["hs", "tp", "tm02", "dir"], how="all")
+    np.testing.assert_allclose(waves["hs"].values, [1.2, 1.4, 1.55])
+    np.testing.assert_allclose(waves["tp"].values, [7.0, 7.5, np.nan])
+    np.testing.assert_allclose(waves["tm02"].values, [5.1, np.nan, 5.6])
+    np.testing.assert_allclose(waves["dir"].values, [275, np.nan, 285])
     assert rec.dropped[("hs", "missing (99/999/MM)")] == 1
     assert rec.dropped[("tp", "missing (99/999/MM)")] == 2
     assert rec.dropped[("dir", "missing (99/999/MM)")] == 2
-    assert rec.data.index[2] == pd.Timestamp("2021-03-01T01:30")
+    assert waves.index[2] == pd.Timestamp("2021-03-01T01:30")
     old = tmp_path / "old.txt"  # pre-2005 header: 4-column time, no minutes
     old.write_text("YYYY MM DD hh WD   WSPD GST  WVHT  DPD   APD  MWD  BAR    ATMP  WTMP  DEWP  VIS\n"
                    "1998 01 01 00 270  8.0 10.0  1.20  7.00  5.10 275 1013.0  15.0  16.0  10.0 99.0\n")
@@ -250,4 +251,9 @@ def test_ndbc_realtime2_two_header_lines_and_mm(tmp_path):
     rec = buoys.read_buoy(path)
     assert rec.layout == "NDBC stdmet" and rec.data.index[0] == pd.Timestamp("2019-11-12T00:50")
     np.testing.assert_allclose(rec.data.iloc[0][["hs", "tp", "tm02", "dir"]].to_numpy(float), [1.3, 8, 5.5, 270])
-    assert len(rec.data) == 1 and rec.dropped[("hs", "missing (99/999/MM)")] == 1
+    assert rec.dropped[("hs", "missing (99/999/MM)")] == 1
+    # the wind of the 01:50 record, which has no wave value, is kept; the anemometer height is
+    # station metadata, not in the file
+    np.testing.assert_allclose(rec.data["wspd"].values, [8.2, 8.6])
+    np.testing.assert_allclose(rec.data["wdir"].values, [275, 280])
+    assert rec.data["hs"].notna().sum() == 1 and np.isnan(rec.anemometer_height)

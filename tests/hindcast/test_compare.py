@@ -163,3 +163,44 @@ def test_buoy_is_scored_as_centred_means_with_the_window_stated(run_dir, tmp_pat
     assert "Raw buoy samples" in (raw.folder / "skill.md").read_text()
     with pytest.raises(WavechainError, match="--buoy-window: expected a window >= 0 s"):
         compare_run(copy, DATA / "buoy_mazara.nc", spinup_s=3600.0, figures=False, buoy_window_s=-60.0)
+
+
+def test_compare_wind_scores_the_forcing_against_the_anemometer(run_dir, capsys):
+    """Issue 17 item 5, --wind: the sample buoy's anemometer (4 m, DEPH -4) reduced to 10 m
+    against the run's ERA5 forcing wind; table, note and figures in compare/MAZARA/wind/. The
+    synthetic anemometer is the storm's 10 m wind taken down by a 0.11 power law with 6 %
+    noise, so the log-profile reduction brings it back within a few per cent (bias well under
+    1 m/s of a 6-18 m/s wind) and the speeds correlate."""
+    assert main(["compare", str(run_dir), str(DATA / "buoy_mazara.nc"), "--spinup", "1", "--wind"]) == 0
+    out = capsys.readouterr().out
+    assert "| MAZARA | wspd |" in out and "| MAZARA | wdir |" in out
+    folder = run_dir / "compare" / "MAZARA" / "wind"
+    table = pd.read_csv(folder / "skill.csv").set_index("variable")
+    assert list(table.index) == ["wspd", "wdir"] and table["n"].min() >= 3
+    assert abs(table.loc["wspd", "bias"]) < 1.0 and table.loc["wspd", "rmse"] < 2.0
+    assert abs(table.loc["wdir", "bias"]) < 15.0 and np.isnan(table.loc["wdir", "si"])
+    note = (folder / "skill.md").read_text()
+    assert "anemometer at 4 m (from the file)" in note and "neutral log profile, Charnock 0.011" in note
+    for name in ("timeseries", "scatter"):
+        assert (folder / f"{name}.png").stat().st_size > 10_000
+    # the wave scores are still where they were
+    assert (run_dir / "compare" / "MAZARA" / "skill.csv").is_file()
+
+
+def test_compare_wind_needs_an_anemometer_and_its_height(run_dir, tmp_path, capsys):
+    from hindcast.compare import compare_wind
+
+    rec = buoys.read_buoy(DATA / "buoy_mazara.nc")
+    csv = tmp_path / "MAZARA.csv"  # CSV states no height
+    rec.data.reset_index().to_csv(csv, index=False, date_format="%Y-%m-%dT%H:%M:%SZ")
+    with pytest.raises(WavechainError, match="states no anemometer height; give it with --anemometer-height"):
+        compare_wind(run_dir, csv, spinup_s=3600.0, figures=False)
+    given = compare_wind(run_dir, csv, height=4.0, profile="power", spinup_s=3600.0, figures=False)
+    assert "anemometer at 4 m (given)" in given.markdown and "power law" in given.markdown
+    assert main(["compare", str(run_dir), str(csv), "--spinup", "1", "--wind", "--anemometer-height", "0.1"]) == 2
+    assert "anemometer height: expected 0.5-100 m" in capsys.readouterr().err
+    waves_only = tmp_path / "waves.csv"
+    rec.data.drop(columns=["wspd", "wdir"]).reset_index().to_csv(waves_only, index=False,
+                                                                 date_format="%Y-%m-%dT%H:%M:%SZ")
+    with pytest.raises(WavechainError, match="no anemometer wind"):
+        compare_wind(run_dir, waves_only, height=4.0, figures=False)
