@@ -280,7 +280,7 @@ def continuity(start, end, index, factor, x, z, u, w, rho, mass, kind, grad_rho,
     diff = prm.delta * h * prm.c0
     # Antuono et al. (2010): subtract the renormalised gradients; Molteni & Colagrossi: do not
     renorm = 1.0 if prm.diffusion == DIFFUSION_ANTUONO else 0.0
-    shifting = prm.shifting != SHIFTING_NONE or prm.tensile_control != TENSILE_NONE
+    moments = prm.shifting != SHIFTING_NONE or prm.tensile_control != TENSILE_NONE
     for i in prange(x.size):
         dri = 0.0
         div_r = 0.0
@@ -302,12 +302,12 @@ def continuity(start, end, index, factor, x, z, u, w, rho, mass, kind, grad_rho,
                     psx = -c * dx - renorm * (grad_rho[0, i] + grad_rho[0, j])
                     psz = -c * dz - renorm * (grad_rho[1, i] + grad_rho[1, j])
                     dri += diff * vj * (psx * wx + psz * wz)
-                if shifting:
+                if moments:
                     div_r -= vj * f * r2
                     gcx += vj * wx
                     gcz += vj * wz
         drho[i] = dri
-        if shifting:
+        if moments:
             concentration[0, i] = div_r
             concentration[1, i] = gcx
             concentration[2, i] = gcz
