@@ -394,15 +394,26 @@ def nearest_wet_node(lon, lat, depth, site_lon, site_lat, min_depth=0.1,
     iy, ix = np.unravel_index(np.argmin(d2_wet), d2.shape)
     _, _, dist = Geod(ellps="WGS84").inv(site_lon, site_lat, lon[iy, ix], lat[iy, ix])
     if dist > max_distance * 1.000001:
+        hint = ""
+        if depth[nearest] < -FLIPPED_DTM_HEIGHT and wet.mean() < 0.5:
+            # a mooring on a hill, on a grid mostly of land: the DTM's sign is the likelier fault
+            hint = (f"; the node is {-depth[nearest]:.0f} m above the datum and {100 * (1 - wet.mean()):.0f} % "
+                    "of the grid is land: is the bathymetry's sign flipped? (its variable's CF attribute "
+                    "positive = \"down\" for depths, \"up\" for elevations)")
         raise WavechainError(
             f"{site}: buoy at lon {site_lon:.4f}, lat {site_lat:.4f} is on land in the model: the nearest "
             f"node has depth {depth[nearest]:.2f} m (<= min_depth {min_depth} m) and the nearest wet "
-            f"node is {dist:.0f} m away (more than {max_distance:.0f} m)")
+            f"node is {dist:.0f} m away (more than {max_distance:.0f} m)" + hint)
     result = {"iy": int(iy), "ix": int(ix), "lon": float(lon[iy, ix]), "lat": float(lat[iy, ix]),
               "distance_m": float(dist), "depth": float(depth[iy, ix])}
     log.info("%s: nearest wet node (iy=%d, ix=%d) at %.0f m, model depth %.1f m", site, iy, ix,
              dist, depth[iy, ix])
     return result
+
+
+#: Height above the datum (m) of the node nearest a buoy beyond which, with most of the grid land,
+#: the "buoy on land" error asks whether the bathymetry's sign is flipped.
+FLIPPED_DTM_HEIGHT = 20.0
 
 
 def _anchor_in_region(site_lon, site_lat, region, step_x, step_y, names, unit):

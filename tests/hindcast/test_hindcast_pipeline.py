@@ -291,6 +291,25 @@ def test_output_point_on_land_or_outside_grid(tmp_path):
         build(case_from_mapping(data, SAMPLE.parent))
 
 
+def test_a_bathymetry_of_the_wrong_sign_is_named_in_the_error(tmp_path):
+    """Issue 17 item 1, depth of the wrong sign: a DTM whose depths are written as heights (the
+    sample's elevation negated, its positive = "up" kept) puts the buoy on a hill; the error
+    says so and asks about the sign."""
+    from wavebase.config import load_toml
+
+    with xr.open_dataset(SAMPLE.parent / "emodnet_dtm.nc") as ds:
+        flipped = ds.load()
+    flipped["elevation"] = -flipped["elevation"]
+    flipped.to_netcdf(tmp_path / "flipped_dtm.nc")
+    data = load_toml(SAMPLE)
+    data["grid"].update(dx=8000.0, dy=8000.0)
+    data["period"]["end"] = "2019-11-12T01:00:00"
+    data["files"]["bathymetry"] = str(tmp_path / "flipped_dtm.nc")
+    with pytest.raises(WavechainError, match=r"MAZARA: buoy .* is on land in the model.*is the bathymetry's sign "
+                                             r"flipped\?"):
+        build(case_from_mapping(data, SAMPLE.parent))
+
+
 # --------------------------------------------------------------------------- rotation
 def write_uniform_inputs(folder, wind_from_deg, speed=15.0):
     """ERA5-layout wind (uniform, from ``wind_from_deg``) and a flat 200 m DTM."""
