@@ -264,6 +264,16 @@ def correction_matrix(start, end, index, factor, x, z, rho, mass, kind, prm, gco
             _no_correction_at(i, gcorr, grad_rho)
 
 
+@numba.njit(cache=True, inline="always", fastmath=PAIR_FASTMATH)
+def _pair_gradient(i, j, k, x, z, factor):
+    """x_ij, z_ij (m), r_ij^2 (m^2) and grad_i W_ij = F(r_ij) x_ij (1/m^3, both components) of
+    the pair (i, j) at entry k of the pair list: the geometry every gradient pass starts from."""
+    dx = x[i] - x[j]
+    dz = z[i] - z[j]
+    f = factor[k]
+    return dx, dz, dx * dx + dz * dz, f * dx, f * dz
+
+
 @numba.njit(cache=True, parallel=True, fastmath=PAIR_FASTMATH)
 def continuity(start, end, index, factor, x, z, u, w, rho, mass, kind, grad_rho, prm, drho, concentration):
     """D rho / Dt (kg/m^3/s) of FLUID particles with the delta-SPH term (module docstring);
@@ -289,12 +299,7 @@ def continuity(start, end, index, factor, x, z, u, w, rho, mass, kind, grad_rho,
         if kind[i] == FLUID:
             for k in range(start[i], end[i]):
                 j = index[k]
-                dx = x[i] - x[j]
-                dz = z[i] - z[j]
-                r2 = dx * dx + dz * dz
-                f = factor[k]
-                wx = f * dx
-                wz = f * dz
+                dx, dz, r2, wx, wz = _pair_gradient(i, j, k, x, z, factor)
                 vj = mass[j] / rho[j]
                 dri += rho[i] * vj * ((u[i] - u[j]) * wx + (w[i] - w[j]) * wz)
                 if kind[j] == FLUID:
@@ -303,7 +308,7 @@ def continuity(start, end, index, factor, x, z, u, w, rho, mass, kind, grad_rho,
                     psz = -c * dz - renorm * (grad_rho[1, i] + grad_rho[1, j])
                     dri += diff * vj * (psx * wx + psz * wz)
                 if moments:
-                    div_r -= vj * f * r2
+                    div_r -= vj * factor[k] * r2
                     gcx += vj * wx
                     gcz += vj * wz
         drho[i] = dri
@@ -339,12 +344,7 @@ def _fluid_acceleration(i, start, end, index, factor, x, z, u, w, u_visc, w_visc
         j = index[k]
         if kind[j] != FLUID and p[j] == 0.0:
             continue  # a dry dummy (sph.boundaries): no water presses on it
-        dx = x[i] - x[j]
-        dz = z[i] - z[j]
-        r2 = dx * dx + dz * dz
-        f = factor[k]
-        wx = f * dx
-        wz = f * dz
+        dx, dz, r2, wx, wz = _pair_gradient(i, j, k, x, z, factor)
         # symmetric pressure term (p_i + p_j) / (rho_i rho_j) with the G_i correction
         pij = mass[j] * (p_own + p[j]) / (rho[i] * rho[j])
         axi -= pij * (gxx * wx + gxz * wz)
@@ -380,13 +380,10 @@ def _body_acceleration(i, start, end, index, factor, x, z, u, w, u_visc, w_visc,
         j = index[k]
         if kind[j] != FLUID:
             continue
-        dx = x[i] - x[j]
-        dz = z[i] - z[j]
-        r2 = dx * dx + dz * dz
-        f = factor[k]
+        dx, dz, r2, wx, wz = _pair_gradient(i, j, k, x, z, factor)
         # grad_j W_ji = -grad_i W_ij; the fluid's pressure term uses its own G_j
-        wx = -f * dx
-        wz = -f * dz
+        wx = -wx
+        wz = -wz
         pj = p[j]
         if tic:
             pj = _own_pressure(j, p, surface, prm)
