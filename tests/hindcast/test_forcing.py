@@ -344,14 +344,21 @@ def test_boundary_parameters_pp1d_with_land_fill(tmp_path, caplog):
     assert np.all(np.abs(wrapped) < 1.01)  # 359/1 averages to ~0, never to 180
 
 
-def test_boundary_mwp_fallback_and_missing_period(tmp_path):
+@pytest.mark.parametrize("layout", ["era5", "copernicus_marine"])
+def test_boundary_mwp_fallback_and_missing_period(tmp_path, layout):
+    """No peak period: ERA5's mwp, or Copernicus Marine's VTM10 (the same T_m-1,0), stands in
+    through the JONSWAP ratio; with no period at all the error names what was expected."""
     path = era5_waves_file(tmp_path / "waves_mwp.nc", period="mwp", land=False)
+    period, message = "mwp", r"no_period\.nc: no wave period; expected pp1d"
+    if layout == "copernicus_marine":
+        path = copernicus_marine_waves_file(tmp_path / "cm10.nc", path, "VTM10")
+        period, message = "VTM10", r"no_period\.nc: no wave period; .*VTPK / VTM10"
     waves = boundary_forcing.open_era5_waves(path)
     assert waves["tp"].attrs["derived_from"] == "mwp"
     np.testing.assert_allclose(waves["tp"].values, 8.0 / boundary_forcing.jonswap_period_ratio(3.3), rtol=1e-4)
     bad = tmp_path / "no_period.nc"
-    xr.open_dataset(path).drop_vars("mwp").to_netcdf(bad)
-    with pytest.raises(WavechainError, match=r"no_period\.nc: no wave period; expected pp1d"):
+    xr.open_dataset(path).drop_vars(period).to_netcdf(bad)
+    with pytest.raises(WavechainError, match=message):
         boundary_forcing.open_era5_waves(bad)
 
 
@@ -385,15 +392,6 @@ def test_copernicus_marine_wave_fields_read_as_the_era5_ones(tmp_path, caplog):
     assert ours.attrs["filled_points"] == ref.attrs["filled_points"] == 2
     for name in ("hs", "tp", "dir"):  # float32 against int16 packing: within the packing step
         np.testing.assert_allclose(ours[name].values, ref[name].values, atol=6e-3)
-    # no peak period: VTM10 (the T_m-1,0 of ERA5's mwp) stands in, through the JONSWAP ratio
-    era5_mwp = era5_waves_file(tmp_path / "era5_mwp.nc", period="mwp", land=False)
-    tm10 = boundary_forcing.open_era5_waves(copernicus_marine_waves_file(tmp_path / "cm10.nc", era5_mwp, "VTM10"))
-    assert tm10["tp"].attrs["derived_from"] == "mwp"
-    np.testing.assert_allclose(tm10["tp"].values, 8.0 / boundary_forcing.jonswap_period_ratio(3.3), rtol=1e-4)
-    bad = tmp_path / "cm_no_period.nc"
-    xr.open_dataset(cm).drop_vars("VTPK").to_netcdf(bad)
-    with pytest.raises(WavechainError, match=r"cm_no_period\.nc: no wave period; .*VTPK / VTM10"):
-        boundary_forcing.open_era5_waves(bad)
 
 
 def test_jonswap_period_ratios_against_closed_form_and_dnv():
