@@ -122,6 +122,19 @@ def _check_same_case(results: xr.Dataset, case_path: Path) -> None:
                              "(a later run into the folder did not finish?); rerun the hindcast into it")
 
 
+def _open_run(run_dir, buoy_path, spinup_s):
+    """A run folder's resolved case (dict), start time, spin-up (s; the case's unless given)
+    and points.nc (checked to be the case's own results), and the buoy record."""
+    run_dir = Path(run_dir)
+    case_path = run_dir / OUTPUT_NAMES["case"]
+    case = load_toml(case_path)
+    start = np.datetime64(case["period"]["start"], "ns")
+    spinup = float(case["period"].get("spinup", 0.0)) if spinup_s is None else float(spinup_s)
+    points = _open(run_dir / OUTPUT_NAMES["points"])
+    _check_same_case(points, case_path)
+    return run_dir, case, start, spinup, points, buoys.read_buoy(buoy_path)
+
+
 def compare_run(run_dir, buoy_path, spinup_s: float | None = None, site: str | None = None,
                 figures: bool = True, max_distance: float | None = None,
                 buoy_window_s: float | None = None) -> CompareResult:
@@ -137,15 +150,8 @@ def compare_run(run_dir, buoy_path, spinup_s: float | None = None, site: str | N
         Run files missing, a buoy file unreadable or all flagged, no observation after the
         spin-up within the run, an unknown site, a buoy farther than ``max_distance`` from the node.
     """
-    run_dir = Path(run_dir)
-    case_path = run_dir / OUTPUT_NAMES["case"]
-    case = load_toml(case_path)
-    start = np.datetime64(case["period"]["start"], "ns")
-    spinup = float(case["period"].get("spinup", 0.0)) if spinup_s is None else float(spinup_s)
+    run_dir, case, start, spinup, points, record = _open_run(run_dir, buoy_path, spinup_s)
     interval = float(case["period"].get("output_interval", 1800.0))
-    points = _open(run_dir / OUTPUT_NAMES["points"])
-    _check_same_case(points, case_path)
-    record = buoys.read_buoy(buoy_path)
     site = _choose_site(points, record, site)
     sel = points.sel(site=site)
     if np.isfinite(record.lon) and np.isfinite(record.lat):
@@ -336,14 +342,7 @@ def compare_wind(run_dir, buoy_path, height: float | None = None, profile: str =
     """
     from hindcast.wind_profile import wind_at_10m
 
-    run_dir = Path(run_dir)
-    case_path = run_dir / OUTPUT_NAMES["case"]
-    case = load_toml(case_path)
-    start = np.datetime64(case["period"]["start"], "ns")
-    spinup = float(case["period"].get("spinup", 0.0)) if spinup_s is None else float(spinup_s)
-    points = _open(run_dir / OUTPUT_NAMES["points"])
-    _check_same_case(points, case_path)
-    record = buoys.read_buoy(buoy_path)
+    run_dir, case, start, spinup, points, record = _open_run(run_dir, buoy_path, spinup_s)
     if "wspd" not in record.data or record.data["wspd"].notna().sum() == 0:
         raise WavechainError(f"{buoy_path}: no anemometer wind (WSPD / wspd) in the buoy file; --wind needs it")
     z = record.anemometer_height if height is None else float(height)
