@@ -44,6 +44,9 @@ CASES = {
 #: the GEN3 WESTHUYSEN tables: the same set-ups as their KOMEN namesakes, another physics package
 CASES.update({f"westh_{name}": dict(CASES[name]) for name in
               ("a_U10_sector", "a_U20_sector", "a_U10_deep_96h", "a_U20_deep_96h", "c_U20_d20_fric")})
+#: the GEN3 ST6 tables: the same set-ups run for 240 h (the SWAN runs' length, README)
+CASES.update({f"st6_{name}": {**CASES[name], "max_hours": 240.0} for name in
+              ("a_U10_sector", "a_U20_sector", "a_U10_deep_96h", "a_U20_deep_96h", "c_U20_d20_fric")})
 
 
 def physics_of(name: str) -> dict:
@@ -52,6 +55,11 @@ def physics_of(name: str) -> dict:
         from hindcast.sources import Westhuysen2007, Yan1987
 
         return {"wind": Yan1987(), "whitecapping": Westhuysen2007()}
+    if name.startswith("st6_"):
+        from hindcast.sources import Ardhuin2010Swell, Donelan2006, Rogers2012
+
+        # the SWAN ST6 runs have AGROW (README of the tables)
+        return {"wind": Donelan2006(linear_growth=True), "whitecapping": Rogers2012(), "swell": Ardhuin2010Swell()}
     return {}
 
 
@@ -62,7 +70,7 @@ def reference(name: str) -> pd.DataFrame:
 def compared_rows(name: str, table: pd.DataFrame) -> np.ndarray:
     """Rows the issue-3 criteria apply to: full-circle deep tables from 20 km on (the
     half-plane tables stand in below 20 km), every row otherwise."""
-    base = name.removeprefix("westh_")
+    base = name.removeprefix("westh_").removeprefix("st6_")
     if base.startswith("a_") and not base.endswith("sector"):
         return table.fetch_km.values >= 20.0
     return np.ones(len(table), bool)
@@ -105,6 +113,7 @@ def draw(results: dict):
         "deep": ["a_U10_deep_96h", "a_U20_deep_96h", "a_U10_sector", "a_U20_sector", "b_U10_full", "b_U20_full"],
         "depth_limited": ["c_U20_d20_fric", "c_U20_d20_nofric", "c_U20_d5_fric", "c_U20_d5_nofric"],
         "westhuysen": [n for n in CASES if n.startswith("westh_")],
+        "st6": [n for n in CASES if n.startswith("st6_")],
     }
     written = []
     for group, names in groups.items():

@@ -29,10 +29,17 @@ from ERA5 wave parameters | "spectra": point spectra read by wavespectra ``read_
 segments (parts of edges forced, as SWAN's ``BOUNDSPEC SEGMENT XY``: a list of segments, each a list
 of [lon, lat] points along one grid edge; ``sides = []`` with segments forces only those;
 :func:`hindcast.boundary_spectra.segment_positions`). ``[physics]`` the source
-terms (names from :data:`hindcast.sources.REGISTRY`, or "none"): SWAN 41.51's GEN3 KOMEN set
-(``wind = "komen"``, ``whitecapping = "komen"``; GEN3 WESTHUYSEN is ``wind = "yan"``,
-``whitecapping = "westhuysen"``),
-with two defaults that are not SWAN's: ``linear_growth = true`` (SWAN adds the Cavaleri &
+terms, one per slot (wind, whitecapping, swell, quadruplets, breaking, friction): a name from
+:data:`hindcast.sources.REGISTRY` (or "none"), or a table ``[physics.<slot>]`` with ``kind`` and
+any constant the term documents (``[physics.whitecapping] kind = "westhuysen"``, ``cds = 5e-5``;
+``DIA.lambda_`` is ``lambda``; "none" stands for an unset optional constant such as the DIA's
+``ursell_limit``), checked by the term itself; the resolved case writes every constant out.
+SWAN 41.51's GEN3 KOMEN set is ``wind = "komen"``, ``whitecapping = "komen"``; GEN3 WESTHUYSEN
+``wind = "yan"``, ``whitecapping = "westhuysen"``; GEN3 ST6 ``wind = "st6"``,
+``whitecapping = "st6"``, ``swell = "ardhuin"`` (SSWELL ARDHUIN). ``linear_growth``,
+``breaking_gamma`` and ``friction_cb`` are shorthands for the wind table's ``linear_growth``,
+the breaking table's ``gamma`` and the friction table's ``cb`` (both may be given only with
+the same value). Two defaults are not SWAN's: linear growth on (SWAN adds the Cavaleri &
 Malanotte-Rizzoli term only with ``GEN3 ... AGROW``) and ``rho_air = 1.225`` kg/m3 (the ISA
 sea-level value; SWAN uses 1.28); ``rho_water`` 1025 kg/m3 as SWAN. SWAN's exact set is
 ``linear_growth = false``, ``rho_air = 1.28``. ``[numerics]``
@@ -248,16 +255,95 @@ def _term_names(slot):
     return tuple(REGISTRY[slot]) + ("none",)
 
 
+#: The source-term slots of ``[physics]``, in :class:`hindcast.sources.SourceTerms`' order.
+TERM_SLOTS = ("wind", "whitecapping", "swell", "quadruplets", "breaking", "friction")
+
+#: ``[physics]`` keys that set one constant of a slot's term (slot, constant): kept from the
+#: first case files; a ``[physics.<slot>]`` table may give the same constant, not another value.
+SHORTHANDS = {"linear_growth": ("wind", "linear_growth"), "breaking_gamma": ("breaking", "gamma"),
+              "friction_cb": ("friction", "cb")}
+
+#: Term constants whose name is a Python keyword get a trailing underscore (``DIA.lambda_``).
+_RESERVED = {"lambda_": "lambda"}
+
+
+def _constant_key(field_name: str) -> str:
+    return _RESERVED.get(field_name, field_name)
+
+
+def _check_constant(where: str, value, default):
+    """A TOML value for a term constant whose default is ``default`` (type check only; the
+    term checks the range). ``"none"`` stands for Python's None, which TOML cannot write."""
+    if isinstance(default, bool):
+        if not isinstance(value, bool):
+            raise ConfigError(f"{where}: expected true or false, got {value!r}")
+        return value
+    if isinstance(default, str):
+        if not isinstance(value, str):
+            raise ConfigError(f"{where}: expected a string, got {value!r}")
+        return value
+    if value == "none" and default is not None:
+        return None
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ConfigError(f"{where}: expected a number, got {value!r}")
+    return float(value)
+
+
+def _term_spec(slot: str, value, shorthand: dict) -> dict | str:
+    """Resolve a slot's ``[physics]`` entry (a kind name, or a table with ``kind`` and the
+    term's constants) into ``{"kind": name, constant: value, ...}`` with every constant of the
+    term filled in, validated by the term itself; "none" stays "none"."""
+    where = f"[physics.{slot}]"
+    if isinstance(value, str):
+        table = {"kind": value}
+    else:
+        table = dict(value)
+        if "kind" not in table:
+            raise ConfigError(f"{where}: missing key 'kind' (one of {', '.join(_term_names(slot))})")
+    kind = choice(f"{where} kind" if not isinstance(value, str) else f"[physics] {slot}", table.pop("kind"),
+                  _term_names(slot))
+    if kind == "none":
+        if table:
+            raise ConfigError(f"{where}: kind = 'none' takes no constants, got {', '.join(sorted(table))}")
+        return "none"
+    cls = REGISTRY[slot][kind]
+    fields = {_constant_key(f.name): f for f in dataclasses.fields(cls)}
+    unknown = sorted(set(table) - set(fields))
+    if unknown:
+        raise ConfigError(f"{where}: unknown constant(s) {', '.join(unknown)} of {cls.__name__} (kind = {kind!r}); "
+                          f"valid: {', '.join(sorted(fields))}")
+    params = {}
+    for key, value in table.items():
+        params[fields[key].name] = _check_constant(f"{where} {key}", value, fields[key].default)
+    for key, (name, value) in shorthand.items():
+        if name not in fields:
+            continue
+        if name in table and params[fields[name].name] != value:
+            raise ConfigError(f"[physics] {key} = {value!r} and {where} {name} = {table[name]!r} disagree; "
+                              f"give the constant in one place")
+        params[fields[name].name] = value
+    try:
+        term = cls(**params)
+    except ConfigError as exc:
+        raise ConfigError(f"{where} {exc}") from None
+    spec = {"kind": kind}
+    for f in dataclasses.fields(term):
+        v = getattr(term, f.name)
+        spec[_constant_key(f.name)] = "none" if v is None else v
+    return spec
+
+
 @dataclass(frozen=True)
 class PhysicsConfig:
-    wind: str = "komen"
-    linear_growth: bool = True
-    whitecapping: str = "komen"
-    quadruplets: str = "dia"
-    breaking: str = "battjes_janssen"
-    breaking_gamma: float = 0.73
-    friction: str = "jonswap"
-    friction_cb: float = 0.038
+    wind: str | dict = "komen"
+    linear_growth: bool | None = None
+    whitecapping: str | dict = "komen"
+    swell: str | dict = "none"
+    quadruplets: str | dict = "dia"
+    breaking: str | dict = "battjes_janssen"
+    breaking_gamma: float | None = None
+    friction: str | dict = "jonswap"
+    friction_cb: float | None = None
     limiter: bool = True
     triads: bool = False
     refraction: bool = True
@@ -266,19 +352,34 @@ class PhysicsConfig:
     rho_water: float = 1025.0
 
     def __post_init__(self):
-        for slot in ("wind", "whitecapping", "quadruplets", "breaking", "friction"):
-            choice(f"[physics] {slot}", getattr(self, slot), _term_names(slot))
+        # linear growth on unless said otherwise: the project's default (SWAN: only with AGROW)
+        shorthands = {"linear_growth": True if self.linear_growth is None else self.linear_growth,
+                      "breaking_gamma": self.breaking_gamma, "friction_cb": self.friction_cb}
+        for key in ("breaking_gamma", "friction_cb"):
+            if shorthands[key] is not None:
+                positive(f"[physics] {key}", shorthands[key], "m2 s-3" if key == "friction_cb" else "-")
+        for slot in TERM_SLOTS:
+            given = {key: (name, value) for key, value in shorthands.items() for s, name in [SHORTHANDS[key]]
+                     if s == slot and value is not None}
+            object.__setattr__(self, slot, _term_spec(slot, getattr(self, slot), given))
+        for key in SHORTHANDS:  # now held by the slot's table: one place
+            object.__setattr__(self, key, None)
         if self.triads:
             raise ConfigError("[physics] triads: triad interactions are not implemented; set triads = false")
-        if self.whitecapping == "westhuysen" and self.wind not in ("yan", "none"):
+        wind, whitecapping = self.kind("wind"), self.kind("whitecapping")
+        if whitecapping == "westhuysen" and wind not in ("yan", "none"):
             raise ConfigError(f"[physics] whitecapping = 'westhuysen' needs wind = 'yan' (SWAN GEN3 WESTHUYSEN: "
                               f"the saturation-based whitecapping was fitted with that input), "
-                              f"got wind = {self.wind!r}")
+                              f"got wind = {wind!r}")
+        if "none" not in (wind, whitecapping) and (wind == "st6") != (whitecapping == "st6"):
+            raise ConfigError(f"[physics] wind = 'st6' and whitecapping = 'st6' go together (SWAN GEN3 ST6: "
+                              f"calibrated as a pair), got wind = {wind!r}, whitecapping = {whitecapping!r}")
+        if whitecapping == "st6" and self.kind("swell") == "none":
+            raise ConfigError("[physics] whitecapping = 'st6' needs a swell dissipation: set swell = 'ardhuin' "
+                              "(SWAN: SSWELL ARDHUIN goes with GEN3 ST6)")
         if self.initial not in ("default", "zero"):
             raise ConfigError(f"[physics] initial: expected 'default' (SWAN INITIAL DEFAULT, local-wind "
                               f"JONSWAP) or 'zero', got {self.initial!r}")
-        positive("[physics] breaking_gamma", self.breaking_gamma, "-")
-        positive("[physics] friction_cb", self.friction_cb, "m2 s-3")
         # air 0.5-2 and water 900-1100 kg/m3 cover every sea and climate; outside is a unit slip
         if not (isinstance(self.rho_air, (int, float)) and 0.5 <= self.rho_air <= 2.0):
             raise ConfigError(f"[physics] rho_air: expected an air density in kg/m3 between 0.5 and 2 "
@@ -287,25 +388,25 @@ class PhysicsConfig:
             raise ConfigError(f"[physics] rho_water: expected a water density in kg/m3 between 900 and 1100 "
                               f"(SWAN 1025), got {self.rho_water!r}")
 
+    def kind(self, slot: str) -> str:
+        """The term name of ``slot`` ("none" when off)."""
+        spec = getattr(self, slot)
+        return spec if isinstance(spec, str) else spec["kind"]
+
+    def term(self, slot: str):
+        """The source term of ``slot`` built from its resolved table (None when off)."""
+        spec = getattr(self, slot)
+        if spec == "none":
+            return None
+        cls = REGISTRY[slot][spec["kind"]]
+        names = {_constant_key(f.name): f.name for f in dataclasses.fields(cls)}
+        return cls(**{names[k]: (None if v == "none" else v) for k, v in spec.items() if k != "kind"})
+
     def source_terms(self):
         """The :class:`hindcast.sources.SourceTerms` of these switches (None if all off)."""
         from hindcast.sources import SourceTerms
 
-        kw = {}
-        for slot in ("wind", "whitecapping", "quadruplets", "breaking", "friction"):
-            name = getattr(self, slot)
-            if name == "none":
-                kw[slot] = None
-                continue
-            cls = REGISTRY[slot][name]
-            if slot == "wind":
-                kw[slot] = cls(linear_growth=self.linear_growth)
-            elif slot == "breaking":
-                kw[slot] = cls(gamma=self.breaking_gamma)
-            elif slot == "friction":
-                kw[slot] = cls(cb=self.friction_cb)
-            else:
-                kw[slot] = cls()
+        kw = {slot: self.term(slot) for slot in TERM_SLOTS}
         if self.limiter:
             kw["limiter"] = REGISTRY["limiter"]["swan"]()
         if all(v is None for v in kw.values()):

@@ -262,3 +262,114 @@ def dia(e, sigma, theta, depth, k, g=9.81, lam=0.25, cnl4=3e7, csh=(5.5, 0.833, 
     s_out = [[S.get((i, j), 0.0) / (2 * math.pi) for j in range(nd)] for i in range(nf)]
     d_out = [[D.get((i, j), 0.0) for j in range(nd)] for i in range(nf)]
     return s_out, d_out
+
+
+def hwang_ustar(u10):
+    """u* of the Hwang (2011) drag, (-0.016 U^2 + 0.967 U + 8.058) 1e-4, held above 50.33 m/s."""
+    if u10 > 50.33:
+        return 2.026
+    return math.sqrt((-0.016 * u10**2 + 0.967 * u10 + 8.058) * 1e-4) * u10
+
+
+def wind_st6(e, sigma, theta, k, cg, u10, wind_dir, rho_air=1.28, rho_water=1025.0, g=9.81, windscaling=32.0,
+             fmax=10.0, limit=True):
+    """ST6 input (Rogers et al. 2012 eqs. 4-8) with the stress constraint, by plain loops and a
+    bisection on R (no linear term); returns (source, reduced rate, R, the stress function)."""
+    nf, nd = len(sigma), len(theta)
+    dth = theta[1] - theta[0]
+    ln_r = math.log(sigma[1] / sigma[0])
+    us = hwang_ustar(u10)
+    U = windscaling * us
+    beta = [[0.0] * nd for _ in range(nf)]
+    for i in range(nf):
+        band = [e[i][j] for j in range(nd)]
+        peak = max(band)
+        spread = sum(b / peak for b in band) * dth if peak > 0 else nd * dth
+        bn = sum(band) * dth * k[i] ** 3 * cg[i] / spread
+        for j in range(nd):
+            w = max(0.0, U * k[i] / sigma[i] * math.cos(theta[j] - wind_dir) - 1.0) ** 2
+            gdon = 2.8 - (1.0 + math.tanh(10.0 * math.sqrt(bn) * w - 11.0))
+            beta[i][j] = rho_air / rho_water * gdon * math.sqrt(bn) * w * sigma[i]
+    # stress of the input, the 10 Hz tail (S ~ sigma^-2, deep water, steps 1 + ln r) and viscous
+    tail = []
+    s = sigma[-1]
+    while s / (2 * math.pi) <= fmax:
+        s *= 1.0 + ln_r
+        tail.append(s)
+    uv = min(u10, 14.6666666667)
+    tau_v = min(rho_air * (1.1e-3 - 5e-5 * uv) * uv * uv, 0.9 * rho_air * us * us)
+
+    def tau(red):
+        tx = tau_v * math.cos(wind_dir)
+        ty = tau_v * math.sin(wind_dir)
+        for i in range(nf):
+            lf = min(1.0, math.exp((1.0 - U * k[i] / sigma[i]) * red))
+            for j in range(nd):
+                w = rho_water * g * beta[i][j] * e[i][j] * lf * k[i] / sigma[i] * sigma[i] * ln_r * dth
+                tx += w * math.cos(theta[j])
+                ty += w * math.sin(theta[j])
+        last = [beta[-1][j] * e[-1][j] for j in range(nd)]
+        for sm in tail:
+            lf = min(1.0, math.exp((1.0 - U * sm / g) * red))
+            for j in range(nd):
+                w = rho_water * g * last[j] * (sigma[-1] / sm) ** 2 * (sm / g) * sm * ln_r * dth * lf
+                tx += w * math.cos(theta[j])
+                ty += w * math.sin(theta[j])
+        return math.hypot(tx, ty)
+
+    tau_max = rho_air * us * us
+    red = 0.0
+    if limit and tau(0.0) >= tau_max:
+        lo, hi = 0.0, 1.0
+        while tau(hi) > tau_max:
+            hi *= 2.0
+        for _ in range(200):
+            red = 0.5 * (lo + hi)
+            if tau(red) > tau_max:
+                lo = red
+            else:
+                hi = red
+    out = [[0.0] * nd for _ in range(nf)]
+    reduced = [[0.0] * nd for _ in range(nf)]
+    for i in range(nf):
+        lf = min(1.0, math.exp((1.0 - U * k[i] / sigma[i]) * red))
+        for j in range(nd):
+            reduced[i][j] = lf * beta[i][j]
+            out[i][j] = reduced[i][j] * e[i][j]
+    return out, reduced, red, tau
+
+
+def whitecapping_st6(e, sigma, k, cg, dtheta, a1=2.8e-6, a2=3.5e-5, p1=4.0, p2=4.0, bnt=0.035**2):
+    """ST6 whitecapping rate per band (Rogers et al. 2012 eqs. 9-12, normalisation UP)."""
+    nf = len(sigma)
+    f = [s / (2 * math.pi) for s in sigma]
+    ef = [2 * math.pi * sum(e[i]) * dtheta for i in range(nf)]  # E(f), m^2/Hz
+    et = [2 * math.pi * bnt / (cg[i] * k[i] ** 3) for i in range(nf)]
+    delta = [max(0.0, (ef[i] - et[i]) / et[i]) for i in range(nf)]
+    rate = []
+    for i in range(nf):
+        t2 = sum(0.5 * (delta[m - 1] ** p2 + delta[m] ** p2) * (f[m] - f[m - 1]) for m in range(1, i + 1))
+        rate.append(a1 * f[i] * delta[i] ** p1 + a2 * t2)
+    return rate
+
+
+def swell_ardhuin(e, sigma, theta, k, u10, wind_dir, rho_air=1.28, rho_water=1025.0, g=9.81, cdsv=1.2):
+    """Ardhuin et al. (2010) eqs. 8-9 with SWAN's constants: rate per bin (1/s, positive)."""
+    nf, nd = len(sigma), len(theta)
+    dth = theta[1] - theta[0]
+    ln_r = math.log(sigma[1] / sigma[0])
+    m0 = sum(e[i][j] * sigma[i] * ln_r * dth for i in range(nf) for j in range(nd))
+    m2 = sum(e[i][j] * sigma[i] ** 3 * ln_r * dth for i in range(nf) for j in range(nd))
+    uorb, aorb = 2 * math.sqrt(m2), 2 * math.sqrt(m0)
+    nu = 1.51e-5
+    turbulent = 4 * uorb * aorb / nu > 2e5
+    us = hwang_ustar(u10)
+    out = [[0.0] * nd for _ in range(nf)]
+    for i in range(nf):
+        for j in range(nd):
+            if turbulent:
+                fe = 0.8 * (0.003 + (0.015 - 0.018 * math.cos(theta[j] - wind_dir)) * us / uorb)
+                out[i][j] = rho_air / rho_water * 16 * fe * sigma[i] ** 2 * uorb / g
+            else:
+                out[i][j] = rho_air / rho_water * cdsv * 2 * k[i] * math.sqrt(2 * nu * sigma[i])
+    return out, turbulent

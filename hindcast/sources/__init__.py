@@ -40,6 +40,10 @@ wind            :class:`Komen1984`          Snyder et al. 1981; Komen et al. 198
 whitecapping    :class:`Komen1984Whitecapping`  Komen et al. 1984, SWAN delta = 1
 wind            :class:`Yan1987`            Yan 1987 as refitted by van der Westhuysen (2007)
 whitecapping    :class:`Westhuysen2007`     van der Westhuysen, Zijlema & Battjes 2007
+wind            :class:`Donelan2006`        ST6: Donelan et al. 2006 as Rogers et al. 2012,
+                                            Tsagareli et al. 2010 stress limit, Hwang 2011 drag
+whitecapping    :class:`Rogers2012`         ST6: Babanin et al. 2010 as Rogers et al. 2012
+swell           :class:`Ardhuin2010Swell`   Ardhuin et al. 2010, SWAN SSWELL ARDHUIN
 quadruplets     :class:`DIA`                Hasselmann et al. 1985, SWAN shallow scaling
 breaking        :class:`BattjesJanssen1978` Battjes & Janssen 1978, SWAN FRABRE
 friction        :class:`JonswapFriction`    Hasselmann et al. 1973, C_b = 0.038
@@ -62,9 +66,10 @@ from hindcast.sources.friction import JonswapFriction
 from hindcast.sources.limiter import ActionLimiter, limit_change, maximum_change
 from hindcast.sources.quadruplets import DIA, dia_geometry
 from hindcast.sources.state import SourceState, check_arrays, make_state
+from hindcast.sources.swell import Ardhuin2010Swell
 from hindcast.sources.tail import TAIL_POWER
-from hindcast.sources.whitecapping import Komen1984Whitecapping, Westhuysen2007
-from hindcast.sources.wind import Komen1984, Yan1987, friction_velocity, wu_drag
+from hindcast.sources.whitecapping import Komen1984Whitecapping, Rogers2012, Westhuysen2007
+from hindcast.sources.wind import Donelan2006, Komen1984, Yan1987, friction_velocity, hwang_drag, wu_drag
 from wavebase.errors import ConfigError
 
 __all__ = [
@@ -75,6 +80,10 @@ __all__ = [
     "Yan1987",
     "Westhuysen2007",
     "Komen1984Whitecapping",
+    "Donelan2006",
+    "Rogers2012",
+    "Ardhuin2010Swell",
+    "hwang_drag",
     "DIA",
     "BattjesJanssen1978",
     "JonswapFriction",
@@ -93,15 +102,16 @@ __all__ = [
 
 #: TOML names of the terms per slot, used by the config layer.
 REGISTRY: dict[str, dict[str, type]] = {
-    "wind": {"komen": Komen1984, "yan": Yan1987},
-    "whitecapping": {"komen": Komen1984Whitecapping, "westhuysen": Westhuysen2007},
+    "wind": {"komen": Komen1984, "yan": Yan1987, "st6": Donelan2006},
+    "whitecapping": {"komen": Komen1984Whitecapping, "westhuysen": Westhuysen2007, "st6": Rogers2012},
+    "swell": {"ardhuin": Ardhuin2010Swell},
     "quadruplets": {"dia": DIA},
     "breaking": {"battjes_janssen": BattjesJanssen1978},
     "friction": {"jonswap": JonswapFriction},
     "limiter": {"swan": ActionLimiter},
 }
 
-_SLOTS = ("wind", "whitecapping", "quadruplets", "breaking", "friction")
+_SLOTS = ("wind", "whitecapping", "swell", "quadruplets", "breaking", "friction")
 
 
 @dataclass(frozen=True)
@@ -110,7 +120,7 @@ class SourceTerms:
 
     Parameters
     ----------
-    wind, whitecapping, quadruplets, breaking, friction : term or None
+    wind, whitecapping, swell, quadruplets, breaking, friction : term or None
         Instances of the classes in :data:`REGISTRY` for that slot.
     limiter : ActionLimiter or None
         SWAN's action limiter applied by :meth:`limit` (None = no limiter).
@@ -121,8 +131,9 @@ class SourceTerms:
         If a slot holds an object of the wrong class.
     """
 
-    wind: Komen1984 | Yan1987 | None = None
-    whitecapping: Komen1984Whitecapping | Westhuysen2007 | None = None
+    wind: Komen1984 | Yan1987 | Donelan2006 | None = None
+    whitecapping: Komen1984Whitecapping | Westhuysen2007 | Rogers2012 | None = None
+    swell: Ardhuin2010Swell | None = None
     quadruplets: DIA | None = None
     breaking: BattjesJanssen1978 | None = None
     friction: JonswapFriction | None = None
@@ -140,6 +151,13 @@ class SourceTerms:
             # whitecapping was calibrated with that input only
             raise ConfigError(f"SourceTerms.whitecapping: Westhuysen2007 needs the Yan1987 wind input "
                               f"([physics] wind = 'yan'), got {type(self.wind).__name__}")
+        if isinstance(self.whitecapping, Rogers2012) != isinstance(self.wind, Donelan2006) \
+                and self.wind is not None and self.whitecapping is not None:
+            # the ST6 pair is calibrated together (SWAN GEN3 ST6 sets both): either alone
+            # with another package's term has no calibration behind it
+            raise ConfigError(f"SourceTerms: the ST6 wind input and whitecapping go together "
+                              f"([physics] wind = 'st6', whitecapping = 'st6'), got "
+                              f"{type(self.wind).__name__} with {type(self.whitecapping).__name__}")
 
     @classmethod
     def _check_slots(cls, who: str, overrides: dict) -> None:
@@ -187,6 +205,23 @@ class SourceTerms:
         """
         cls._check_slots("swan_gen3_westhuysen", overrides)
         return cls.swan_gen3_komen(**{"wind": Yan1987(), "whitecapping": Westhuysen2007(), **overrides})
+
+    @classmethod
+    def swan_gen3_st6(cls, **overrides) -> SourceTerms:
+        """SWAN 41.51 ``GEN3 ST6`` with its built-in defaults (a1 2.8e-6, a2 3.5e-5, p1 = p2 = 4,
+        normalisation UP, Hwang drag, VECTAU, U10PROXY 32 u*) and ``SSWELL ARDHUIN`` (cdsv 1.2),
+        with the rest of :meth:`swan_gen3_komen`: DIA, Battjes-Janssen, JONSWAP friction, the
+        limiter. No linear growth, as SWAN without ``AGROW``; the SWAN reference runs add it
+        (``wind=Donelan2006(linear_growth=True)``). ``overrides`` replace slots.
+
+        Raises
+        ------
+        ConfigError
+            For an unknown slot name.
+        """
+        cls._check_slots("swan_gen3_st6", overrides)
+        return cls.swan_gen3_komen(**{"wind": Donelan2006(), "whitecapping": Rogers2012(),
+                                      "swell": Ardhuin2010Swell(), **overrides})
 
     @property
     def active(self) -> tuple:

@@ -28,7 +28,7 @@ from hindcast.sources.state import SourceState, SourceTermBase, check_arrays
 from hindcast.sources.tail import TAIL_POWER
 from hindcast.sources.wind import friction_velocity
 
-__all__ = ["Komen1984Whitecapping", "Westhuysen2007"]
+__all__ = ["Komen1984Whitecapping", "Westhuysen2007", "Rogers2012"]
 
 
 @numba.njit(cache=True)
@@ -195,3 +195,85 @@ class Westhuysen2007(SourceTermBase):
             float(state.g), float(self.cds), float(self.br), float(self.cds_komen), float(self.stpm),
             float(self.tail_power), source, diagonal,
         )
+
+
+@numba.njit(parallel=True, cache=True)
+def _rogers_kernel(energy, sigma, dtheta, k, cg, a1, a2, p1, p2, saturation_threshold, source, diagonal):
+    nnode, nfreq, ndir = energy.shape
+    for n in numba.prange(nnode):
+        cumulative = 0.0  # a2 int_0^f Delta^p2 df, trapezoidal in f (Hz) as SWAN's INTEGRATE
+        previous = 0.0
+        for i in range(nfreq):
+            row = 0.0
+            for j in range(ndir):
+                row += energy[n, i, j]
+            kk = k[n, i]
+            # Delta = (E - E_T) / E_T with E_T = B_nt / (k^3 c_g) (the direction-integrated
+            # threshold; the 2 pi of E(f) cancels)
+            excess = max(0.0, row * dtheta * kk * kk * kk * cg[n, i] / saturation_threshold - 1.0)
+            f_hz = sigma[i] / (2.0 * math.pi)
+            term = excess**p2
+            if i > 0:
+                cumulative += 0.5 * (previous + term) * (f_hz - sigma[i - 1] / (2.0 * math.pi))
+            previous = term
+            rate = a1 * f_hz * excess**p1 + a2 * cumulative
+            if rate <= 0.0:
+                continue
+            for j in range(ndir):
+                source[n, i, j] -= rate * energy[n, i, j]
+                diagonal[n, i, j] -= rate
+
+
+@dataclass(frozen=True)
+class Rogers2012(SourceTermBase):
+    """ST6 whitecapping: the two-phase breaking dissipation of Babanin, Tsagareli, Young &
+    Walker (2010) in the form of Rogers, Babanin & Wang (2012), as in SWAN 41.51 (``GEN3 ST6``
+    with normalisation UP; SdsBabanin CALC_SDS):
+
+        S_ds(f, theta) = -(T1 + T2) E(f, theta),
+        T1 = a1 A f Delta(f)^p1,        T2 = a2 int_{f_min}^{f} A Delta(f')^p2 df',
+        Delta = max(0, (E(f) - E_T(f)) / E_T(f)),   E_T(f) = 2 pi B_nt / (c_g k^3)
+
+    (Rogers et al. 2012, eqs. 9-12; the threshold is the saturation B_nt = 0.035^2 of Babanin
+    et al. 2007 written with the finite-depth k^3 c_g), E(f) the direction-integrated
+    spectrum, the narrowness A fixed at 1 as in SWAN, T1 the inherent breaking of the band
+    and T2 the breaking induced by longer waves. Checks: below the threshold (E <= E_T) both
+    terms vanish; T1 is local, T2 never decreases with f; the same rate applies to every
+    direction of a band, so the directional shape is kept. Since Delta = B / B_nt - 1 with
+    B = k^3 c_g E(sigma), the term depends on the spectrum through its saturation alone.
+    The diagonal is the rate (Delta frozen, SWAN's linearisation).
+
+    Parameters
+    ----------
+    a1, a2 : float
+        Coefficients on T1 and T2 (-), defaults 2.8e-6 and 3.5e-5 (SWAN 41.51's defaults and
+        the user manual's recommendation). Keys ``a1``, ``a2``.
+    p1, p2 : float
+        Powers on Delta in T1 and T2, default 4 each. Keys ``p1``, ``p2``.
+    saturation_threshold : float
+        B_nt (-), default 0.035^2 (Babanin et al. 2007).
+
+    Raises
+    ------
+    ConfigError
+        For a negative coefficient, a non-positive power or threshold.
+    """
+
+    a1: float = 2.8e-6
+    a2: float = 3.5e-5
+    p1: float = 4.0
+    p2: float = 4.0
+    saturation_threshold: float = 0.035**2
+
+    def __post_init__(self):
+        self._require("a1", self.a1 >= 0.0, "a coefficient >= 0")
+        self._require("a2", self.a2 >= 0.0, "a coefficient >= 0")
+        self._require("p1", self.p1 > 0.0, "a positive power")
+        self._require("p2", self.p2 > 0.0, "a positive power")
+        self._require("saturation_threshold", self.saturation_threshold > 0.0, "a positive saturation")
+
+    def accumulate(self, energy: np.ndarray, state: SourceState, source: np.ndarray, diagonal: np.ndarray) -> None:
+        """Add the whitecapping source and diagonal into ``source`` and ``diagonal`` in place."""
+        check_arrays(energy, state, source, diagonal)
+        _rogers_kernel(energy, state.sigma, float(state.dtheta), state.k, state.cg, float(self.a1), float(self.a2),
+                       float(self.p1), float(self.p2), float(self.saturation_threshold), source, diagonal)

@@ -35,7 +35,7 @@ def test_sample_case_resolves_every_default_and_round_trips():
     resolved = tomllib.loads(dump_case(minimal))
     assert resolved["grid"]["dy"] == resolved["grid"]["dx"] == 1000.0
     assert resolved["period"]["output_interval"] == 3600.0 and resolved["period"]["restart_interval"] == 21600.0
-    assert resolved["physics"]["quadruplets"] == "dia" and resolved["numerics"]["max_cfl"] == 20.0
+    assert resolved["physics"]["quadruplets"]["kind"] == "dia" and resolved["numerics"]["max_cfl"] == 20.0
     assert resolved["boundary"]["sides"] == ["north", "south", "east", "west"]
     assert resolved["boundary"]["segments"] == []
     # boundary segments (lists of [lon, lat] points) round-trip too
@@ -73,7 +73,7 @@ def test_unknown_table_and_missing_period():
     ("period", "output_interval", 1000.0, "not a multiple of the timestep"),
     ("period", "start", "yesterday", "expected an ISO 8601 UTC time"),
     ("physics", "triads", True, "not implemented"),
-    ("physics", "wind", "janssen", "expected one of komen, yan, none"),
+    ("physics", "wind", "janssen", "expected one of komen, yan, st6, none"),
     ("physics", "whitecapping", "westhuysen", "whitecapping = 'westhuysen' needs wind = 'yan'"),
     ("physics", "rho_air", 1225.0, r"\[physics\] rho_air: expected an air density in kg/m3 between 0.5 and 2"),
     ("physics", "rho_water", 1.025, r"\[physics\] rho_water: expected a water density in kg/m3"),
@@ -86,6 +86,55 @@ def test_unknown_table_and_missing_period():
 def test_bad_values_are_one_line_errors(table, key, value, message):
     data = sample_data()
     data[table][key] = value
+    with pytest.raises(ConfigError, match=message) as info:
+        build(data)
+    assert "\n" not in str(info.value)
+
+
+def test_physics_term_tables_set_each_constant_of_the_term():
+    from hindcast.sources import Ardhuin2010Swell, Donelan2006, Rogers2012, Westhuysen2007
+
+    data = sample_data()
+    data["physics"].update(wind="yan", whitecapping={"kind": "westhuysen", "cds": 4.5e-5, "br": 1.9e-3},
+                           quadruplets={"kind": "dia", "lambda": 0.24, "ursell_limit": "none"})
+    case = build(data)
+    terms = case.physics.source_terms()
+    assert terms.whitecapping == Westhuysen2007(cds=4.5e-5, br=1.9e-3)
+    assert terms.quadruplets.lambda_ == 0.24 and terms.quadruplets.ursell_limit is None
+    # the shorthands of the first case files land in the slot's table, and nowhere else
+    assert terms.wind.linear_growth is True and terms.breaking.gamma == 0.73 and terms.friction.cb == 0.038
+    resolved = tomllib.loads(dump_case(case))["physics"]
+    assert resolved["whitecapping"] == {"kind": "westhuysen", "cds": 4.5e-5, "br": 1.9e-3, "cds_komen": 3.0e-5,
+                                        "stpm": 3.02e-3, "tail_power": 4.0}
+    assert "breaking_gamma" not in resolved and resolved["breaking"]["gamma"] == 0.73
+    assert case_from_mapping(tomllib.loads(dump_case(case)), "/", "resolved") == case
+    # GEN3 ST6 with its swell dissipation; SWAN's AGROW is the wind table's linear_growth
+    data = sample_data()
+    data["physics"].update(wind={"kind": "st6", "windscaling": 28.0}, whitecapping="st6", swell="ardhuin",
+                           linear_growth=False)
+    terms = build(data).physics.source_terms()
+    assert terms.wind == Donelan2006(windscaling=28.0) and terms.whitecapping == Rogers2012()
+    assert terms.swell == Ardhuin2010Swell()
+
+
+@pytest.mark.parametrize("physics, message", [
+    ({"whitecapping": {"cds": 1e-5}}, r"\[physics.whitecapping\]: missing key 'kind'"),
+    ({"whitecapping": {"kind": "komen", "cds2": 1e-5}},
+     r"\[physics.whitecapping\]: unknown constant\(s\) cds2 of Komen1984Whitecapping .*valid: cds, delta"),
+    ({"whitecapping": {"kind": "komen", "cds": -1.0}},
+     r"\[physics.whitecapping\] Komen1984Whitecapping.cds: expected a coefficient >= 0, got -1.0"),
+    ({"whitecapping": {"kind": "komen", "cds": "big"}}, r"\[physics.whitecapping\] cds: expected a number"),
+    ({"breaking": {"kind": "battjes_janssen", "gamma": 0.6}, "breaking_gamma": 0.73},
+     r"\[physics\] breaking_gamma = 0.73 and \[physics.breaking\] gamma = 0.6 disagree"),
+    ({"friction": {"kind": "none", "cb": 0.067}}, r"kind = 'none' takes no constants"),
+    ({"wind": "st6", "whitecapping": "komen"}, "wind = 'st6' and whitecapping = 'st6' go together"),
+    ({"wind": "st6", "whitecapping": "st6"}, "needs a swell dissipation: set swell = 'ardhuin'"),
+    ({"swell": {"kind": "ardhuin", "cdsv": -1.0}}, r"\[physics.swell\] Ardhuin2010Swell.cdsv"),
+    ({"quadruplets": {"kind": "dia", "implicit": 2}}, r"\[physics.quadruplets\] implicit: expected a string"),
+])
+def test_bad_physics_tables_are_one_line_errors(physics, message):
+    data = sample_data()
+    data["physics"].update(physics)
     with pytest.raises(ConfigError, match=message) as info:
         build(data)
     assert "\n" not in str(info.value)
