@@ -249,14 +249,9 @@ def test_focused_rejects_bad_input(bad, name):
 
 
 def _ursell_module():
-    import importlib.util
-    from pathlib import Path
+    from repo_scripts import load_script
 
-    path = Path(__file__).resolve().parents[2] / "benchmarks" / "ursell_table.py"
-    spec = importlib.util.spec_from_file_location("ursell_table", path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_script("benchmarks/ursell_table.py")
 
 
 def test_ursell_style_regular_waves_realise_biesel():

@@ -2,12 +2,12 @@
 default, every table under ``-m slow``), Kahma & Calkoen (1992), duration-limited growth
 and Battjes-Janssen saturation on a beach."""
 
-import importlib.util
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pytest
+from repo_scripts import load_script
 
 from hindcast.idealised import duration_limited, fetch_limited, shoaling
 from hindcast.sources import BattjesJanssen1978
@@ -148,11 +148,7 @@ def test_battjes_janssen_saturates_on_a_beach():
 
 
 def _growth_module():
-    path = Path(__file__).resolve().parents[2] / "benchmarks" / "hindcast_growth_curves.py"
-    spec = importlib.util.spec_from_file_location("hindcast_growth_curves", path)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+    return load_script("benchmarks/hindcast_growth_curves.py")
 
 
 @pytest.mark.slow

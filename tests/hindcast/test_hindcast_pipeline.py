@@ -571,13 +571,9 @@ def test_a_projected_grid_beyond_the_inputs_is_explained():
 
 
 def _curvilinear_script():
-    import importlib.util
+    from repo_scripts import load_script
 
-    path = SAMPLE.parents[1] / "make_curvilinear_grid.py"
-    spec = importlib.util.spec_from_file_location("make_curvilinear_grid", path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_script("data/make_curvilinear_grid.py")
 
 
 def test_a_smoothly_warped_curvilinear_grid_gives_the_regular_grids_buoy_hs(tmp_path):

@@ -1,13 +1,13 @@
 """The sample storm in data/sicily_storm: promised layouts, readable by our readers, and
 regenerated identically by data/make_sample_storm.py."""
 
-import importlib.util
 import tomllib
 from pathlib import Path
 
 import netCDF4
 import numpy as np
 import pytest
+import repo_scripts
 import xarray as xr
 
 from hindcast import boundary_forcing, buoys, forcing
@@ -17,10 +17,7 @@ CASE = DATA / "sicily_storm"
 
 
 def load_script():
-    spec = importlib.util.spec_from_file_location("make_sample_storm", DATA / "make_sample_storm.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return repo_scripts.load_script("data/make_sample_storm.py")
 
 
 @pytest.fixture(scope="module")

@@ -26,13 +26,13 @@ records the new values and says why in its commit.
 
 from __future__ import annotations
 
-import importlib.util
 import sys
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pytest
+from repo_scripts import load_script
 
 REFERENCE = Path(__file__).resolve().parents[2].parent / "shared" / "reference" / "swan41.51"
 needs_tables = pytest.mark.skipif(not REFERENCE.is_dir(), reason="SWAN reference tables not found")
@@ -40,15 +40,7 @@ needs_tables = pytest.mark.skipif(not REFERENCE.is_dir(), reason="SWAN reference
 GUARD = 0.005
 
 
-def _growth_module():
-    path = Path(__file__).resolve().parents[2] / "benchmarks" / "hindcast_growth_curves.py"
-    spec = importlib.util.spec_from_file_location("hindcast_growth_curves", path)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
-
-
-GROWTH = _growth_module()
+GROWTH = load_script("benchmarks/hindcast_growth_curves.py")
 
 #: table -> (dx_km, dt_s, fetches compared: (min_km, max_km)); the duration is the table's
 SETUPS = {}

@@ -5,19 +5,15 @@ the benchmark (BENCHMARKS.md); at H/dx = 15 this test holds the coarse numbers (
 dx = 0.02 m: arrival 0.21-0.25 t* late at sensors 1-3, plateau 1.03-1.10 of the record there and
 0.55 at 80 mm, levels within 1.3-3.6 % of H) to a margin, so a change that moves them is seen."""
 
-import importlib.util
-from pathlib import Path
 
 import numpy as np
 import pytest
+from repo_scripts import load_script
 
 from sph.case import load_case
 from sph.simulation import Simulation
 
-ROOT = Path(__file__).resolve().parents[2]
-SPEC = importlib.util.spec_from_file_location("lobovsky", ROOT / "benchmarks" / "sph_dam_break_lobovsky.py")
-lobovsky = importlib.util.module_from_spec(SPEC)
-SPEC.loader.exec_module(lobovsky)
+lobovsky = load_script("benchmarks/sph_dam_break_lobovsky.py")
 needs_records = pytest.mark.skipif(not lobovsky.REFERENCE.is_dir(),
                                    reason="shared/reference/lobovsky2014 not beside the repo")
 
