@@ -35,7 +35,8 @@ def build(hours: float, physics: str = "komen"):
     spectral = SpectralGrid(0.04, 1.0, 30, 36)
     times = np.array([0.0, hours * 3600.0])
     wind = Wind(np.array([[5.0], [15.0]]), np.array([[270.0], [270.0]]), times=times)
-    terms = SourceTerms.swan_gen3_westhuysen() if physics == "westhuysen" else SourceTerms.swan_gen3_komen()
+    terms = {"komen": SourceTerms.swan_gen3_komen, "westhuysen": SourceTerms.swan_gen3_westhuysen,
+             "st6": SourceTerms.swan_gen3_st6}[physics]()
     return Model(grid, spectral, physics=terms, wind=wind)
 
 
@@ -65,8 +66,8 @@ def main(argv=None):
     parser.add_argument("--refraction", choices=("coupled", "fractional", "default"), default="coupled",
                         help="refraction inside the sweeps (SWAN's, the default), as a fractional step, or "
                              "whatever the code under test does by default (for older commits)")
-    parser.add_argument("--physics", choices=("komen", "westhuysen"), default="komen",
-                        help="source-term package: SWAN GEN3 KOMEN (default) or GEN3 WESTHUYSEN")
+    parser.add_argument("--physics", choices=("komen", "westhuysen", "st6"), default="komen",
+                        help="source-term package: SWAN GEN3 KOMEN (default), GEN3 WESTHUYSEN or GEN3 ST6")
     args = parser.parse_args(argv)
     import numba
 
