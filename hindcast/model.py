@@ -46,7 +46,16 @@ import numpy as np
 
 from hindcast.grid import Grid
 from hindcast.parameters import integral_parameters
-from hindcast.propagation import Propagator, prepare_rhs, step_theta, sweep_coupled, sweep_geographic, turning_faces
+from hindcast.propagation import (
+    Propagator,
+    SweepSystem,
+    Turning,
+    prepare_rhs,
+    step_theta,
+    sweep_coupled,
+    sweep_geographic,
+    turning_faces,
+)
 from hindcast.spectral import DEPTH_MIN, SpectralGrid, jonswap_spectra, kinematics, nautical_to_cartesian
 from wavebase.errors import ConfigError, LimitExceeded, NumericalBlowUp
 from wavebase.progress import progress
@@ -524,15 +533,13 @@ class Simulation:
         # implicit in time: the boundary value at the end of the step
         m.set_boundary(self.elapsed + (dt if advance else 0.0), self.start)
         prepare_rhs(self._old, self._source, self._diag, pr.area, inv_dt)
+        system = SweepSystem(self._source, self._diag, m.cg)
         if refract and coupled:
-            sweep_coupled(e, self._source, self._diag, m.cg, pr.area, pr.proj, pr.nbr, pr.sweep, pr.held,
-                          pr.held_value, pr.order_i, pr.order_j, m.grid.nx, m.grid.ny, numba.get_num_threads(),
-                          m.turn_rate, m.turn_faces, m.turn_largest, inv_dt, m.spectral.dtheta,
-                          m.spectral.full_circle)
+            turning = Turning(m.turn_rate, m.turn_faces, m.turn_largest, float(inv_dt), float(m.spectral.dtheta),
+                              bool(m.spectral.full_circle))
+            sweep_coupled(e, system, pr.sweep_geometry(), turning, numba.get_num_threads())
         else:
-            sweep_geographic(e, self._source, self._diag, m.cg, pr.area, pr.proj, pr.nbr,
-                             pr.sweep, pr.held, pr.held_value, pr.order_i, pr.order_j,
-                             m.grid.nx, m.grid.ny, numba.get_num_threads())
+            sweep_geographic(e, system, pr.sweep_geometry(), numba.get_num_threads())
         if limit:
             # SWAN's limiter acts on the change over the step; no clipping at 0 needed after
             # it: the limited change lies between 0 - E_old and dE

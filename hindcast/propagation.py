@@ -46,15 +46,78 @@ the lowest and highest frequencies let action leave through the sigma ends.
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numba
 import numpy as np
 from numba import prange
 
-__all__ = ["Propagator", "sweep_geographic", "sweep_coupled", "turning_faces", "step_theta", "step_sigma"]
+__all__ = ["Propagator", "SweepGeometry", "SweepSystem", "Turning", "sweep_geographic", "sweep_coupled",
+           "turning_faces", "step_theta", "step_sigma"]
 
 EDGE = -1  # no neighbour: open grid edge
 SKIP_TURN = 1e-6  # refraction skipped where c_theta dt / dtheta is below this (deep water)
 SELF = -2  # periodic one-node-wide direction: the face pair cancels
+
+
+class SweepGeometry(NamedTuple):
+    """The grid arrays the sweeps read (never write; numba loses writes through a NamedTuple's
+    arrays inside ``prange``, numba issues #7135, #10338). Built per step by
+    :meth:`Propagator.sweep_geometry`, so it always holds the propagator's current arrays.
+
+    Attributes
+    ----------
+    area : float64[nnode]
+        Cell areas (m^2), 0 on land.
+    proj : float64[nnode, 4, ndir]
+        ``L n_f . e_theta`` for the faces east, north, west, south (m), outward.
+    nbr : int64[nnode, 4]
+        Neighbour across each face, ``EDGE`` or ``SELF``.
+    sweep : int8[nnode, ndir]
+        Sweep (0..3) in which each bin is solved.
+    held : int64[nnode, ndir]
+        -1: solve; otherwise the row of ``held_value`` holding the bin fixed.
+    held_value : float64[nheld, nfreq, ndir]
+        Boundary spectra.
+    order_i, order_j : int64[2, n]
+        Ascending and descending index orders.
+    nx, ny : int
+        Grid size (nodes).
+    """
+
+    area: np.ndarray
+    proj: np.ndarray
+    nbr: np.ndarray
+    sweep: np.ndarray
+    held: np.ndarray
+    held_value: np.ndarray
+    order_i: np.ndarray
+    order_j: np.ndarray
+    nx: int
+    ny: int
+
+
+class SweepSystem(NamedTuple):
+    """The step's implicit system, read by the sweeps: ``rhs`` and ``lhs`` from
+    :func:`prepare_rhs` (float64[nnode, nfreq, ndir]) and the group celerity ``cg``
+    (float64[nnode, nfreq], m/s, 0 on land)."""
+
+    rhs: np.ndarray
+    lhs: np.ndarray
+    cg: np.ndarray
+
+
+class Turning(NamedTuple):
+    """Refraction inside the sweeps: ``rate`` = (dsigma/dd) / k [nnode, nfreq], ``faces`` and
+    ``largest`` from :func:`turning_faces`, ``inv_dt`` (1/s), ``dtheta`` (rad) and whether the
+    directions close the circle."""
+
+    rate: np.ndarray
+    faces: np.ndarray
+    largest: np.ndarray
+    inv_dt: float
+    dtheta: float
+    circle: bool
 
 
 @numba.njit(cache=True, parallel=True)
@@ -76,33 +139,19 @@ def prepare_rhs(energy_old, source, diagonal, area, inv_dt):
 
 
 @numba.njit(cache=True, parallel=True)
-def sweep_geographic(energy, rhs, lhs, cg, area, proj, nbr, sweep, held,
-                     held_value, order_i, order_j, nx, ny, nchunk):
+def sweep_geographic(energy, system, geometry, nchunk):
     """Four-sweep implicit upwind solve of the x-y propagation with sources (in place).
 
     Parameters
     ----------
     energy : float64[nnode, nfreq, ndir]
         Output (and held bins' values): E at the new time level.
-    rhs, lhs : float64[nnode, nfreq, ndir]
-        ``A (E^n/dt + S - D- E^n)`` and ``A (1/dt - D-)`` from :func:`prepare_rhs`, with
-        S (m^2/rad) and D = dS/dE (1/s) of the sources at the old level (zeros: none).
-    cg : float64[nnode, nfreq]
-        Group celerity (m/s), 0 on land.
-    area : float64[nnode]
-        Cell areas (m^2), 0 on land.
-    proj : float64[nnode, 4, ndir]
-        ``L n_f . e_theta`` for the faces east, north, west, south (m), outward.
-    nbr : int64[nnode, 4]
-        Neighbour across each face, ``EDGE`` or ``SELF``.
-    sweep : int8[nnode, ndir]
-        Sweep (0..3) in which each bin is solved.
-    held : int64[nnode, ndir]
-        -1: solve; otherwise the row of ``held_value`` holding the bin fixed.
-    held_value : float64[nheld, nfreq, ndir]
-        Boundary spectra.
-    order_i, order_j : int64[2, n]
-        Ascending and descending index orders.
+    system : SweepSystem
+        ``rhs = A (E^n/dt + S - D- E^n)`` and ``lhs = A (1/dt - D-)`` from :func:`prepare_rhs`,
+        with S (m^2/rad) and D = dS/dE (1/s) of the sources at the old level (zeros: none),
+        and ``cg``.
+    geometry : SweepGeometry
+        Areas, face projections, neighbours, sweeps, held bins and sweep orders.
     nchunk : int
         Number of frequency chunks shared out to threads (the thread count).
 
@@ -118,13 +167,14 @@ def sweep_geographic(energy, rhs, lhs, cg, area, proj, nbr, sweep, held,
         for chunk in prange(nchunk):
             f0 = (chunk * nf) // nchunk
             f1 = ((chunk + 1) * nf) // nchunk
-            _sweep_chunk(energy, rhs, lhs, cg, area, proj, nbr, sweep, held,
-                         held_value, order_i, order_j, nx, ny, s, f0, f1)
+            _sweep_chunk(energy, system, geometry, s, f0, f1)
 
 
 @numba.njit(cache=True)
-def _sweep_chunk(energy, rhs, lhs, cg, area, proj, nbr, sweep, held,
-                 held_value, order_i, order_j, nx, ny, s, f0, f1):
+def _sweep_chunk(energy, system, geometry, s, f0, f1):
+    cg = system.cg
+    area, sweep, order_i, order_j = geometry.area, geometry.sweep, geometry.order_i, geometry.order_j
+    nx, ny = geometry.nx, geometry.ny
     nd = energy.shape[2]
     si = s % 2
     sj = s // 2
@@ -147,7 +197,7 @@ def _sweep_chunk(energy, rhs, lhs, cg, area, proj, nbr, sweep, held,
             for f in range(f0, f1):
                 cgp = cg[p, f]
                 if cgp > 0.0:
-                    _upwind_bins(energy, rhs, lhs, cg, proj, nbr, held, held_value, p, f, cgp, dirs, n)
+                    _upwind_bins(energy, system, geometry, p, f, cgp, dirs, n)
 
 
 def turning_faces(theta_face, ddx, ddy, cur):
@@ -179,11 +229,10 @@ def turning_faces(theta_face, ddx, ddy, cur):
 
 
 @numba.njit(cache=True, parallel=True)
-def sweep_coupled(energy, rhs, lhs, cg, area, proj, nbr, sweep, held, held_value, order_i, order_j,
-                  nx, ny, nchunk, rate, faces, largest, inv_dt, dtheta, circle):
+def sweep_coupled(energy, system, geometry, turning, nchunk):
     """Four-sweep solve with refraction implicit inside each sweep (SWAN's scheme).
 
-    As :func:`sweep_geographic` (same ``rhs``, ``lhs`` from :func:`prepare_rhs`, same
+    As :func:`sweep_geographic` (same ``system`` from :func:`prepare_rhs`, same
     frequency chunks per thread), but at each node the bins of the sweep (an arc of
     directions) are solved together with the theta fluxes between them (first-order upwind,
     tridiagonal, cyclic on a full circle whose bins all fall in one sweep); theta fluxes to
@@ -191,8 +240,8 @@ def sweep_coupled(energy, rhs, lhs, cg, area, proj, nbr, sweep, held, held_value
     fluxes agree on both sides, so the steady state is the exact solution of the discrete
     steady equation, refraction included, and in time stepping the action limiter sees the
     whole change of the step, refraction included, as in SWAN (Booij et al. 1999, sec. 3;
-    SWAN technical documentation sec. 3.5). ``rate`` is ``(dsigma/dd) / k``
-    [nnode, nfreq]; ``faces``, ``largest`` from :func:`turning_faces`. A node and frequency
+    SWAN technical documentation sec. 3.5). ``turning`` (:class:`Turning`) holds the turning
+    rates and the step. A node and frequency
     turning by less than ``SKIP_TURN`` of a bin per step takes the plain upwind update.
     """
     nnode, nf, nd = energy.shape
@@ -201,8 +250,7 @@ def sweep_coupled(energy, rhs, lhs, cg, area, proj, nbr, sweep, held, held_value
         for chunk in prange(nchunk):
             f0 = (chunk * nf) // nchunk
             f1 = ((chunk + 1) * nf) // nchunk
-            _coupled_chunk(energy, rhs, lhs, cg, area, proj, nbr, sweep, held, held_value, order_i,
-                           order_j, nx, ny, rate, faces, largest, inv_dt, dtheta, circle, s, f0, f1)
+            _coupled_chunk(energy, system, geometry, turning, s, f0, f1)
 
 
 @numba.njit(cache=True, inline="always")
@@ -224,9 +272,11 @@ def _upwind_terms(energy, cg, proj, nbr, p, f, d, cgp):
 
 
 @numba.njit(cache=True, inline="always")
-def _upwind_bins(energy, rhs, lhs, cg, proj, nbr, held, held_value, p, f, cgp, dirs, n):
+def _upwind_bins(energy, system, geometry, p, f, cgp, dirs, n):
     """The plain implicit upwind update of bins ``dirs[:n]`` of node p, frequency f (held
     bins take their boundary value)."""
+    rhs, lhs, cg = system.rhs, system.lhs, system.cg
+    proj, nbr, held, held_value = geometry.proj, geometry.nbr, geometry.held, geometry.held_value
     for m in range(n):
         d = dirs[m]
         h = held[p, d]
@@ -239,20 +289,17 @@ def _upwind_bins(energy, rhs, lhs, cg, proj, nbr, held, held_value, p, f, cgp, d
 
 
 @numba.njit(cache=True)
-def _coupled_chunk(energy, rhs, lhs, cg, area, proj, nbr, sweep, held, held_value, order_i, order_j,
-                   nx, ny, rate, faces, largest, inv_dt, dtheta, circle, s, f0, f1):
+def _coupled_chunk(energy, system, geometry, turning, s, f0, f1):
     """Sweep ``s`` of :func:`sweep_coupled` over the frequencies ``f0 <= f < f1``."""
+    cg = system.cg
+    area, sweep, order_i, order_j = geometry.area, geometry.sweep, geometry.order_i, geometry.order_j
+    nx, ny = geometry.nx, geometry.ny
+    rate, faces, largest = turning.rate, turning.faces, turning.largest
+    inv_dt, dtheta, circle = turning.inv_dt, turning.dtheta, turning.circle
     nd = energy.shape[2]
     si = s % 2
     sj = s // 2
-    a = np.empty(nd)
-    b = np.empty(nd)
-    c = np.empty(nd)
-    r = np.empty(nd)
-    x = np.empty(nd)
-    gam = np.empty(nd)
-    u = np.empty(nd)
-    z = np.empty(nd)
+    work = np.empty((8, nd))  # the Thomas and cyclic solvers' rows: a, b, c, r, x, gam, u, z
     cth = np.empty(nd + 1)
     idx = np.empty(nd, dtype=np.int64)
     ends = np.empty(nd, dtype=np.int64)
@@ -302,26 +349,29 @@ def _coupled_chunk(energy, rhs, lhs, cg, area, proj, nbr, sweep, held, held_valu
                     continue
                 rt = rate[p, f]
                 if rt * g0 + g1 < skip:
-                    _upwind_bins(energy, rhs, lhs, cg, proj, nbr, held, held_value, p, f, cgp, idx, n)
+                    _upwind_bins(energy, system, geometry, p, f, cgp, idx, n)
                     continue
                 if full:
                     for q in range(nd + 1):
                         cth[q] = w * (rt * faces[p, 0, q] + faces[p, 1, q])
-                    _solve_circle(energy, rhs, lhs, cg, proj, nbr, held, held_value, p, f, cgp, cth, idx,
-                                  a, b, c, r, x, gam, u, z)
+                    _solve_circle(energy, system, geometry, p, f, cgp, cth, idx, work)
                     continue
-                _solve_arcs(energy, rhs, lhs, cg, proj, nbr, held, held_value, p, f, cgp, w * rt, w, faces,
-                            idx, ends, narc, circle, c, x)
+                _solve_arcs(energy, system, geometry, turning, p, f, cgp, idx, ends, narc, work[2], work[4])
 
 
 @numba.njit(cache=True, inline="always")
-def _solve_arcs(energy, rhs, lhs, cg, proj, nbr, held, held_value, p, f, cgp, w_rate, w, faces, idx, ends,
-                narc, circle, c, x):
+def _solve_arcs(energy, system, geometry, turning, p, f, cgp, idx, ends, narc, c, x):
     """The arcs ``idx[ends[k-1]:ends[k]]`` of node p, frequency f, each by the Thomas algorithm,
     eliminating as the rows are made: row m is ``-cp_lo E_{m-1} + b E_m + cm_hi E_{m+1} = r``
     with the theta neighbours outside the arc (other sweeps) at their latest values on the
     right-hand side. The face turning rates times A / dtheta are ``w_rate faces[p, 0] +
-    w faces[p, 1]`` (``w = A / dtheta``), made for the faces of the arc only."""
+    w faces[p, 1]`` (``w = A / dtheta``, ``w_rate = w rate[p, f]``), made for the faces of the
+    arc only."""
+    rhs, lhs, cg = system.rhs, system.lhs, system.cg
+    proj, nbr, held, held_value = geometry.proj, geometry.nbr, geometry.held, geometry.held_value
+    faces, circle = turning.faces, turning.circle
+    w = geometry.area[p] / turning.dtheta
+    w_rate = w * turning.rate[p, f]
     nd = energy.shape[2]
     lo = 0
     for k in range(narc):
@@ -379,10 +429,13 @@ def _solve_arcs(energy, rhs, lhs, cg, proj, nbr, held, held_value, p, f, cgp, w_
 
 
 @numba.njit(cache=True)
-def _solve_circle(energy, rhs, lhs, cg, proj, nbr, held, held_value, p, f, cgp, cth, idx,
-                  a, b, c, r, x, gam, u, z):
+def _solve_circle(energy, system, geometry, p, f, cgp, cth, idx, work):
     """Cyclic tridiagonal solve of a node's whole circle of bins, all in one sweep (a
-    one-node-wide grid or a uniform sea; ``cth`` already carries the factor A / dtheta)."""
+    one-node-wide grid or a uniform sea; ``cth`` already carries the factor A / dtheta;
+    ``work`` float64[8, ndir] scratch)."""
+    rhs, lhs, cg = system.rhs, system.lhs, system.cg
+    proj, nbr, held, held_value = geometry.proj, geometry.nbr, geometry.held, geometry.held_value
+    a, b, c, r, x, gam, u, z = work[0], work[1], work[2], work[3], work[4], work[5], work[6], work[7]
     nd = energy.shape[2]
     for m in range(nd):
         d = idx[m]
@@ -712,6 +765,11 @@ class Propagator:
         self.area = np.where(grid.wet.ravel(), grid.area.ravel(), 0.0)
         dth = spectral.dtheta
         self.theta_face = np.concatenate([spectral.theta - 0.5 * dth, [spectral.theta[-1] + 0.5 * dth]])
+
+    def sweep_geometry(self) -> SweepGeometry:
+        """The arrays the sweeps read, as they stand now (the areas follow depth changes)."""
+        return SweepGeometry(self.area, self.proj, self.nbr, self.sweep, self.held, self.held_value, self.order_i,
+                             self.order_j, self.grid.nx, self.grid.ny)
 
     def courant_max(self, cg: np.ndarray, dt: float) -> float:
         """Largest geographic Courant number ``dt sum_out(L n.e cg) / A`` over wet bins."""

@@ -60,7 +60,7 @@ import numba
 import numpy as np
 
 from hindcast.sources._integrals import node_moments
-from hindcast.sources.state import SourceState, SourceTermBase, check_arrays, log_ratio
+from hindcast.sources.state import SourceState, SourceTermBase, check_arrays, log_ratio, numba_state
 from hindcast.sources.tail import TAIL_POWER
 
 __all__ = ["DIA", "DiaGeometry", "dia_geometry"]
@@ -155,9 +155,11 @@ def dia_geometry(sigma: np.ndarray, dtheta: float, ndir: int, lambda_: float = 0
 
 
 @numba.njit(cache=True)
-def _dia_node(e, out_s, out_d, ue, sa1, sa2, da, offsets, w, af11, full_circle, cons, fachfr, dal1, dal2, dal3,
-              mode):
-    """DIA for one node; ``ue``, ``sa1``, ``sa2``, ``da`` are scratch arrays (see driver)."""
+def _dia_node(e, out_s, out_d, ue, sa1, sa2, da, geo, cons, factors, mode):
+    """DIA for one node; ``ue``, ``sa1``, ``sa2``, ``da`` are scratch arrays (see driver),
+    ``geo`` the :class:`DiaGeometry`, ``factors`` (fachfr, dal1, dal2, dal3)."""
+    offsets, w, af11, full_circle = geo.offsets, geo.weights, geo.af11, geo.full_circle
+    fachfr, dal1, dal2, dal3 = factors
     nfreq, ndir = e.shape
     isp = offsets[0]
     isp1 = offsets[1]
@@ -295,10 +297,12 @@ def _dia_node(e, out_s, out_d, ue, sa1, sa2, da, offsets, w, af11, full_circle, 
 
 
 @numba.njit(parallel=True, cache=True)
-def _dia_kernel(
-    energy, sigma, dsigma, dtheta, k, depth, g, offsets, w, af11, full_circle, lambda_, cnl4, csh1, csh2, csh3,
-    kp_factor, kpd_min, ursell_limit, tail_power, mode, nchunk, source, diagonal,
-):
+def _dia_kernel(energy, state, geo, constants, mode, nchunk, source, diagonal):
+    """``state`` a SourceState (read only), ``constants`` (lambda, Cnl4, Csh1..3, kp factor,
+    kpd_min, Ursell limit (0: none), tail power)."""
+    lambda_, cnl4, csh1, csh2, csh3, kp_factor, kpd_min, ursell_limit, tail_power = constants
+    sigma, dsigma, dtheta, k, depth, g = state.sigma, state.dsigma, state.dtheta, state.k, state.depth, state.g
+    offsets = geo.offsets
     nnode, nfreq, ndir = energy.shape
     isp1 = offsets[1]
     ism1 = offsets[3]
@@ -335,10 +339,7 @@ def _dia_kernel(
             x = max(kp_factor * d * kmean, kpd_min)
             x2 = max(-1.0e15, csh3 * x)
             cons = cnl4 / g**4 * (1.0 + csh1 / x * (1.0 - csh2 * x) * math.exp(x2))
-            _dia_node(
-                energy[n], source[n], diagonal[n], ue, sa1, sa2, da, offsets, w, af11, full_circle, cons, fachfr,
-                dal1, dal2, dal3, mode,
-            )
+            _dia_node(energy[n], source[n], diagonal[n], ue, sa1, sa2, da, geo, cons, (fachfr, dal1, dal2, dal3), mode)
 
 
 @dataclass(frozen=True)
@@ -410,11 +411,8 @@ class DIA(SourceTermBase):
         check_arrays(energy, state, source, diagonal)
         geo = self.geometry(state)
         nchunk = max(1, min(energy.shape[0], 4 * numba.get_num_threads()))
-        _dia_kernel(
-            energy, state.sigma, state.dsigma, float(state.dtheta), state.k, state.depth, float(state.g),
-            geo.offsets, geo.weights, geo.af11, geo.full_circle or bool(self.wrap_sector),
-            float(self.lambda_), float(self.cnl4),
-            float(self.csh1), float(self.csh2), float(self.csh3), float(self.kp_factor), float(self.kpd_min),
-            0.0 if self.ursell_limit is None else float(self.ursell_limit), float(self.tail_power),
-            _MODES[self.implicit], nchunk, source, diagonal,
-        )
+        constants = (float(self.lambda_), float(self.cnl4), float(self.csh1), float(self.csh2), float(self.csh3),
+                     float(self.kp_factor), float(self.kpd_min),
+                     0.0 if self.ursell_limit is None else float(self.ursell_limit), float(self.tail_power))
+        geo = geo._replace(full_circle=bool(geo.full_circle or self.wrap_sector))
+        _dia_kernel(energy, numba_state(state), geo, constants, _MODES[self.implicit], nchunk, source, diagonal)

@@ -26,7 +26,8 @@ width. Wind direction is Cartesian too (direction the wind blows *to*).
 Helpers (added; the NamedTuple fields above are the fixed contract): :func:`make_state`
 builds a state from a spectral grid and node data (k from the dispersion relation),
 :func:`check_arrays` validates shapes and layouts, :func:`log_ratio` returns ln r of a
-logarithmic grid, :class:`SourceTermBase` gives every term its ``__call__``.
+logarithmic grid, :class:`SourceTermBase` gives every term its ``__call__``, :func:`numba_state`
+readies a state to be passed whole to a kernel.
 """
 
 from __future__ import annotations
@@ -135,6 +136,14 @@ def check_arrays(energy: np.ndarray, state: SourceState, *outputs: np.ndarray) -
         if out.dtype != np.float64 or not out.flags.c_contiguous:
             raise ValueError(f"{label}: expected a C-contiguous float64 array")
     return nnode, nfreq, ndir
+
+
+def numba_state(state: SourceState) -> SourceState:
+    """``state`` with its scalars as floats, for kernels that take the whole state (read only:
+    numba loses writes through a NamedTuple's arrays inside ``prange``, numba issues #7135,
+    #10338), so that one compiled signature serves every caller."""
+    return state._replace(dtheta=float(state.dtheta), g=float(state.g), rho_air=float(state.rho_air),
+                          rho_water=float(state.rho_water))
 
 
 def log_ratio(sigma: np.ndarray) -> float:

@@ -27,15 +27,21 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
-from hindcast.sources.state import SourceState, SourceTermBase, check_arrays
+from hindcast.sources.state import SourceState, SourceTermBase, check_arrays, numba_state
 from hindcast.sources.wind import hwang_friction_velocity
 
 __all__ = ["Ardhuin2010Swell"]
 
 
 @numba.njit(parallel=True, cache=True)
-def _swell_kernel(energy, sigma, dsigma, cos_theta, sin_theta, dtheta, k, u10, wind_dir, g, ratio, cdsv,
-                  reynolds_critical, nu_air, s1, s2, s3, fe_gm, source, diagonal):
+def _swell_kernel(energy, state, constants, source, diagonal):
+    """``state`` a SourceState (read only), ``constants`` (cdsv, Re_c, nu_air, s1, s2, s3, fe_GM)."""
+    cdsv, reynolds_critical, nu_air, s1, s2, s3, fe_gm = constants
+    sigma, dsigma, dtheta, k, u10, wind_dir, g = (state.sigma, state.dsigma, state.dtheta, state.k, state.u10,
+                                                  state.wind_dir, state.g)
+    ratio = state.rho_air / state.rho_water
+    cos_theta = np.cos(state.theta)
+    sin_theta = np.sin(state.theta)
     nnode, nfreq, ndir = energy.shape
     for n in numba.prange(nnode):
         m0 = 0.0
@@ -113,9 +119,6 @@ class Ardhuin2010Swell(SourceTermBase):
     def accumulate(self, energy: np.ndarray, state: SourceState, source: np.ndarray, diagonal: np.ndarray) -> None:
         """Add the swell dissipation and its diagonal into ``source`` and ``diagonal`` in place."""
         check_arrays(energy, state, source, diagonal)
-        _swell_kernel(
-            energy, state.sigma, state.dsigma, np.cos(state.theta), np.sin(state.theta), float(state.dtheta),
-            state.k, state.u10, state.wind_dir, float(state.g), float(state.rho_air / state.rho_water),
-            float(self.cdsv), float(self.reynolds_critical), float(self.nu_air), float(self.s1), float(self.s2),
-            float(self.s3), float(self.fe_gm), source, diagonal,
-        )
+        constants = tuple(float(c) for c in (self.cdsv, self.reynolds_critical, self.nu_air, self.s1, self.s2,
+                                             self.s3, self.fe_gm))
+        _swell_kernel(energy, numba_state(state), constants, source, diagonal)

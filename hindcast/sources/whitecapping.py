@@ -24,7 +24,7 @@ import numba
 import numpy as np
 
 from hindcast.sources._integrals import node_moments
-from hindcast.sources.state import SourceState, SourceTermBase, check_arrays
+from hindcast.sources.state import SourceState, SourceTermBase, check_arrays, numba_state
 from hindcast.sources.tail import TAIL_POWER
 from hindcast.sources.wind import friction_velocity
 
@@ -105,8 +105,11 @@ class Komen1984Whitecapping(SourceTermBase):
 
 
 @numba.njit(parallel=True, cache=True)
-def _westhuysen_kernel(energy, sigma, dsigma, dtheta, k, cg, depth, u10, g, cds_break, br, cds_komen, stpm,
-                       tail_power, source, diagonal):
+def _westhuysen_kernel(energy, state, constants, source, diagonal):
+    """``state`` a SourceState (read only), ``constants`` (C'_ds, B_r, C_ds, s_PM^2, tail power)."""
+    cds_break, br, cds_komen, stpm, tail_power = constants
+    sigma, dsigma, dtheta, k, cg = state.sigma, state.dsigma, state.dtheta, state.k, state.cg
+    depth, u10, g = state.depth, state.u10, state.g
     nnode, nfreq, ndir = energy.shape
     for n in numba.prange(nnode):
         kmean, smean, steepness2 = _wam_means(energy[n], sigma, dsigma, dtheta, k[n], tail_power)
@@ -190,11 +193,8 @@ class Westhuysen2007(SourceTermBase):
     def accumulate(self, energy: np.ndarray, state: SourceState, source: np.ndarray, diagonal: np.ndarray) -> None:
         """Add the whitecapping source and diagonal into ``source`` and ``diagonal`` in place."""
         check_arrays(energy, state, source, diagonal)
-        _westhuysen_kernel(
-            energy, state.sigma, state.dsigma, float(state.dtheta), state.k, state.cg, state.depth, state.u10,
-            float(state.g), float(self.cds), float(self.br), float(self.cds_komen), float(self.stpm),
-            float(self.tail_power), source, diagonal,
-        )
+        constants = (float(self.cds), float(self.br), float(self.cds_komen), float(self.stpm), float(self.tail_power))
+        _westhuysen_kernel(energy, numba_state(state), constants, source, diagonal)
 
 
 @numba.njit(parallel=True, cache=True)

@@ -33,7 +33,7 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
-from hindcast.sources.state import SourceState, SourceTermBase, check_arrays
+from hindcast.sources.state import SourceState, SourceTermBase, check_arrays, numba_state
 
 __all__ = ["Komen1984", "Yan1987", "Donelan2006", "wu_drag", "friction_velocity", "hwang_drag",
            "hwang_friction_velocity"]
@@ -74,15 +74,15 @@ SNYDER_KOMEN, YAN = 0, 1
 
 
 @numba.njit(parallel=True, cache=True)
-def _wind_kernel(
-    energy, sigma, cos_theta, sin_theta, k, u10, wind_dir, g, form, coef, critical, linear_a, source, diagonal
-):
-    """Exponential growth ``beta E`` (+ the linear term) for every bin, in place.
+def _wind_kernel(energy, state, cos_theta, sin_theta, form, coef, critical, linear_a, source, diagonal):
+    """Exponential growth ``beta E`` (+ the linear term) for every bin, in place; ``state`` a
+    SourceState (read only).
 
     ``form`` SNYDER_KOMEN: ``beta = coef[0] (critical x cos - 1) sigma`` (coef[0] = C rho_a/rho_w);
     YAN: ``beta = ((coef[0] x^2 + coef[1] x + coef[2]) cos + coef[3]) sigma``; ``x = u*/c``,
     ``cos = cos(theta - theta_wind)``; only ``beta > 0`` counts.
     """
+    sigma, k, u10, wind_dir, g = state.sigma, state.k, state.u10, state.wind_dir, state.g
     nnode, nfreq, ndir = energy.shape
     for n in numba.prange(nnode):
         ustar = friction_velocity(u10[n])
@@ -127,9 +127,8 @@ def _exponential_input(term, energy, state, source, diagonal, form, coef) -> Non
     if np.any(~(state.u10 >= 0.0)):
         raise ValueError("state.u10: expected wind speeds >= 0 (m/s)")
     _wind_kernel(
-        energy, state.sigma, np.cos(state.theta), np.sin(state.theta), state.k, state.u10, state.wind_dir,
-        float(state.g), form, np.asarray(coef, dtype=np.float64), float(term.critical),
-        float(term.linear_coefficient) if term.linear_growth else 0.0, source, diagonal,
+        energy, numba_state(state), np.cos(state.theta), np.sin(state.theta), form, np.asarray(coef, dtype=np.float64),
+        float(term.critical), float(term.linear_coefficient) if term.linear_growth else 0.0, source, diagonal,
     )
 
 
@@ -291,8 +290,14 @@ def _stress_reduction(x, tx, ty, nfreq, tail_x, tail_weight, base_x, base_y, tau
 
 
 @numba.njit(parallel=True, cache=True)
-def _donelan_kernel(energy, sigma, dsigma, cos_theta, sin_theta, dtheta, k, cg, u10, wind_dir, g, rho_air,
-                    rho_water, windscaling, critical, linear_a, linear_share, tail_sigma, nchunk, source, diagonal):
+def _donelan_kernel(energy, state, constants, tail_sigma, nchunk, source, diagonal):
+    """``state`` a SourceState (read only), ``constants`` (windscaling, critical, linear_a,
+    linear_share) with linear_a = 0 for no linear term."""
+    windscaling, critical, linear_a, linear_share = constants
+    sigma, dsigma, dtheta, k, cg = state.sigma, state.dsigma, state.dtheta, state.k, state.cg
+    u10, wind_dir, g, rho_air, rho_water = state.u10, state.wind_dir, state.g, state.rho_air, state.rho_water
+    cos_theta = np.cos(state.theta)
+    sin_theta = np.sin(state.theta)
     nnode, nfreq, ndir = energy.shape
     ratio = rho_air / rho_water
     chunk = (nnode + nchunk - 1) // nchunk
@@ -484,10 +489,6 @@ class Donelan2006(SourceTermBase):
         if np.any(~(state.u10 >= 0.0)):
             raise ValueError("state.u10: expected wind speeds >= 0 (m/s)")
         nchunk = max(1, min(energy.shape[0], 4 * numba.get_num_threads()))
-        _donelan_kernel(
-            energy, state.sigma, state.dsigma, np.cos(state.theta), np.sin(state.theta), float(state.dtheta),
-            state.k, state.cg, state.u10, state.wind_dir, float(state.g), float(state.rho_air),
-            float(state.rho_water), float(self.windscaling), float(self.critical),
-            float(self.linear_coefficient) if self.linear_growth else 0.0, float(self.linear_share),
-            st6_tail_sigma(state.sigma), nchunk, source, diagonal,
-        )
+        constants = (float(self.windscaling), float(self.critical),
+                     float(self.linear_coefficient) if self.linear_growth else 0.0, float(self.linear_share))
+        _donelan_kernel(energy, numba_state(state), constants, st6_tail_sigma(state.sigma), nchunk, source, diagonal)

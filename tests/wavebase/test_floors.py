@@ -48,3 +48,37 @@ def test_the_check_sees_function_level_imports(tmp_path):
     module.write_text("import numpy\n\ndef f():\n    from wavechain.chain import run_chain\n"
                       "    import sph.case\n    from . import sibling\n")
     assert imported_packages(module) == {"wavechain", "sph"}
+
+
+#: The most positional arguments a numba kernel may take (issue 15 step 4): more is bundled
+#: into NamedTuples of what it reads (``SourceState``, ``SweepGeometry``, ``SchemeParameters``).
+MAX_KERNEL_ARGUMENTS = 12
+#: Kernels still over the limit, to be bundled (the SPH pair loops write their outputs inside
+#: ``prange``, and numba loses writes through a NamedTuple's arrays there, numba #7135, #10338:
+#: only their read-only arrays can be bundled). Nothing may be added here.
+OVER_THE_LIMIT = {
+    "sph/boundaries.py:wall_condition", "sph/probes.py:point_values", "sph/scheme.py:continuity",
+    "sph/scheme.py:_fluid_acceleration", "sph/scheme.py:_body_acceleration", "sph/scheme.py:momentum",
+    "sph/scheme.py:corrected_momentum",
+}
+
+
+def numba_kernels():
+    """(``package/module.py:name``, number of positional arguments) of every numba-compiled
+    function of the distribution."""
+    for package in FLOORS:
+        for path in sorted((ROOT / package).rglob("*.py")):
+            tree = ast.parse(path.read_text(), filename=str(path))
+            for node in ast.walk(tree):
+                if isinstance(node, ast.FunctionDef) and any(
+                        "njit" in ast.unparse(d) or "numba.jit" in ast.unparse(d) for d in node.decorator_list):
+                    yield f"{path.relative_to(ROOT).as_posix()}:{node.name}", len(node.args.args)
+
+
+def test_no_numba_kernel_takes_more_than_twelve_arguments():
+    kernels = dict(numba_kernels())
+    assert len(kernels) > 40  # the scan sees the kernels
+    over = {name for name, n in kernels.items() if n > MAX_KERNEL_ARGUMENTS}
+    assert over <= OVER_THE_LIMIT, \
+        f"kernels with more than {MAX_KERNEL_ARGUMENTS} arguments: {sorted(over - OVER_THE_LIMIT)}"
+    assert OVER_THE_LIMIT <= over, f"no longer over the limit, drop from the list: {sorted(OVER_THE_LIMIT - over)}"
