@@ -53,9 +53,12 @@ def test_the_check_sees_function_level_imports(tmp_path):
 #: The most positional arguments a numba kernel may take (issue 15 step 4): more is bundled
 #: into NamedTuples of what it reads (``SourceState``, ``SweepGeometry``, ``SchemeParameters``).
 MAX_KERNEL_ARGUMENTS = 12
-#: Kernels still over the limit, to be bundled (the SPH pair loops write their outputs inside
-#: ``prange``, and numba loses writes through a NamedTuple's arrays there, numba #7135, #10338:
-#: only their read-only arrays can be bundled). Nothing may be added here.
+#: Kernels still over the limit: the SPH pair passes. Their outputs are written inside
+#: ``prange``, where numba loses writes through a NamedTuple's arrays (numba #7135, #10338), and
+#: bundling only their read-only arrays (the pair rows and the particle fields, tried on
+#: 2026-12-18, bit-identical) made the fused momentum pass 3-4 % and the continuity pass 1-2 %
+#: slower (300 interleaved calls at 20k particles, medians 1.029-1.038 and 1.010-1.019): the
+#: parallel loop then reads its arrays through the tuple. Nothing may be added here.
 OVER_THE_LIMIT = {
     "sph/boundaries.py:wall_condition", "sph/probes.py:point_values", "sph/scheme.py:continuity",
     "sph/scheme.py:_fluid_acceleration", "sph/scheme.py:_body_acceleration", "sph/scheme.py:momentum",
