@@ -2,9 +2,10 @@
 
 Runs :func:`hindcast.idealised.fetch_limited` with the set-up of every table in
 ``shared/reference/swan41.51`` (same spectral grid, dx, dt, duration, physics switches),
-prints Hs and Tp against SWAN at each tabulated fetch with the issue-3 criteria (+-10 %;
-half-plane tables used below 20 km; Tp compared with SWAN's smoothed peak period TPS since
-ours is the parabola-refined peak), checks U10 = 10 m/s against Kahma & Calkoen (1992)
+prints Hs and Tp against SWAN at each tabulated fetch with the issue-3 criterion (+-10 %,
+every row: on SWAN's direction bins the full-circle tables agree at short fetch too; Tp
+compared with SWAN's smoothed peak period TPS since ours is the parabola-refined peak),
+checks U10 = 10 m/s against Kahma & Calkoen (1992)
 ``g^2 m0 / U^4 = 5.2e-7 (g X / U^2)^0.9`` within +-25 % at 10-100 km, and draws the figures
 ``benchmarks/figures/hindcast_growth_*.png`` (ours, SWAN, Kahma & Calkoen against fetch).
 
@@ -68,11 +69,10 @@ def reference(name: str) -> pd.DataFrame:
 
 
 def compared_rows(name: str, table: pd.DataFrame) -> np.ndarray:
-    """Rows the issue-3 criteria apply to: full-circle deep tables from 20 km on (the
-    half-plane tables stand in below 20 km), every row otherwise."""
-    base = name.removeprefix("westh_").removeprefix("st6_")
-    if base.startswith("a_") and not base.endswith("sector"):
-        return table.fetch_km.values >= 20.0
+    """Rows the criterion applies to: every row. (Until 2026-12-18 the full-circle deep tables
+    were checked from 20 km on only, with the half-plane ones standing in below: on a grid of
+    bins at j 10 deg, the bins at exactly +-90 deg held crosswind energy SWAN's bins at
+    (j + 1/2) 10 deg do not, and the short fetches were 6-22 % off.)"""
     return np.ones(len(table), bool)
 
 

@@ -3,8 +3,9 @@
 * :func:`fetch_limited`: uniform wind blowing to +x over a uniform-depth sea, nothing entering
   at x = 0, a one-row strip periodic across the wind (SWAN ``ONEDIMENSIONAL``), run
   non-stationary from SWAN's ``INITIAL DEFAULT`` sea to a steady state (the fixed point of
-  the implicit scheme, as the tables were made), spectral grid 0.03-1 Hz x 37 and 36
-  directions (or the half plane ``sector=(-90, 90)`` with 18), dt 30 min, GEN3 KOMEN
+  the implicit scheme, as the tables were made), SWAN's spectral grid of the tables
+  (:func:`reference_spectral_grid`: 0.03-1 Hz x 37, 36 directions at 5, 15, ... deg, or the
+  half plane ``sector=(-90, 90)`` with SWAN's 19 directions -90..90 deg), dt 30 min, GEN3 KOMEN
   physics with SWAN's rho_air = 1.28 kg/m^3;
 * :func:`duration_limited`: one node, periodic both ways (a uniform sea), wind from t = 0;
 * :func:`shoaling`: a narrow-band spectrum entering a 1-D strip with a plane slope,
@@ -33,12 +34,30 @@ SWAN_RHO_AIR = 1.28
 
 
 def reference_spectral_grid(sector=None) -> SpectralGrid:
-    """The spectral grid of the reference tables: 0.03-1.0 Hz, 37 frequencies, 36 directions
-    on the circle or 18 on a sector (deg, Cartesian)."""
+    """SWAN's spectral grid of the reference tables: 0.03-1.0 Hz, 37 frequencies, and its
+    directions. ``CIRCLE 36`` puts them at (j + 1/2) 10 deg (SWAN 41.51 swanpre1: the first
+    direction is half a mesh from the grid's x axis), so no bin runs exactly along or across
+    the wind; ``SECTOR lo hi mdc`` with 10 deg meshes puts mdc + 1 directions on the mesh
+    edges, lo and hi included (19 for ``SECTOR -90 90 18``), so the sector here is widened by
+    half a bin at each end to centre bins there.
+
+    This matters: a bin at exactly +-90 deg does not move along a 1-D strip, and keeps the
+    energy the quadruplets turn crosswind. On the circle, SWAN has no such bin and we do, if
+    we take bins at j 10 deg (the model's default grid): then Hs at 10-20 km of the U10 ST6
+    circle table is 7-12 % above SWAN, on a peak of that crosswind energy. On SWAN's half
+    plane the +-90 deg bins are SWAN's own: without them the ST6 half-plane tables are
+    10-19 % low (BENCHMARKS.md)."""
     if sector is None:
-        return SpectralGrid(0.03, 1.0, 37, 36)
-    lo, hi = sector
-    return SpectralGrid(0.03, 1.0, 37, max(3, int(round((hi - lo) / 10.0))), sector=(lo, hi))
+        return SpectralGrid(0.03, 1.0, 37, 36, sector=(0.0, 360.0))
+    lo, hi = map(float, sector)
+    meshes = max(2, int(round((hi - lo) / 10.0)))
+    half = 0.5 * (hi - lo) / meshes
+    return SpectralGrid(0.03, 1.0, 37, meshes + 1, sector=(lo - half, hi + half))
+
+
+#: The grid of the other idealised cases: 0.03-1.0 Hz, 37 frequencies, 36 directions at j 10 deg
+#: (a bin along the x axis, for normal incidence).
+IDEALISED_GRID = SpectralGrid(0.03, 1.0, 37, 36)
 
 
 def _physics(friction: bool = True, **overrides):
@@ -83,7 +102,7 @@ def fetch_limited(u10: float, depth: float, fetch_km, dx_km: float = 0.5, sector
         Length of the strip (km), default the longest fetch asked for. With the full
         circle of directions, low-frequency energy made down-wind travels up-wind, so Hs at
         short fetch depends on the strip length: the reference tables used 500 km (5000 km
-        for the b tables); e.g. U10 = 10 m/s at 1 km gives Hs 0.32 m on a 100 km strip
+        for the b tables); e.g. U10 = 10 m/s at 1 km gives Hs 0.34 m on a 100 km strip
         against SWAN's 0.37 m on 500 km. The half plane (``sector=(-90, 90)``) has no
         up-wind travel and no such dependence.
 
@@ -174,7 +193,7 @@ def duration_limited(u10: float, depth: float, hours, dt: float = 600.0, initial
     if np.ndim(hours) == 0:
         times_h = np.arange(1.0, float(hours) + 1e-9, 1.0)
     grid = Grid.regular(1, 1, initial_fetch_m, depth=depth, periodic_x=True, periodic_y=True)
-    sp = reference_spectral_grid() if spectral is None else spectral
+    sp = IDEALISED_GRID if spectral is None else spectral
     model = Model(grid, sp, physics=_physics(friction, **physics), wind=Wind(u10, 270.0),
                   rho_air=SWAN_RHO_AIR)
     sim = Simulation(model, dt, initial="default")
@@ -222,7 +241,7 @@ def shoaling(h0: float, slope: float, period: float, hs0: float, dx: float | Non
     x = np.arange(0.0, length + 0.5 * dx, dx)
     depth = h0 - slope * x
     grid = Grid.regular(x.size, 1, dx, dx, depth=depth[None, :], periodic_y=True)
-    sp = reference_spectral_grid() if spectral is None else spectral
+    sp = IDEALISED_GRID if spectral is None else spectral
     phys = None
     if physics:
         from dataclasses import fields

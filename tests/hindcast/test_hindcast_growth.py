@@ -38,21 +38,22 @@ def _check(ds, table, tol=0.10):
 #: until the limiter bounds it), as much as a 10 % change of Cnl4 does. With the DIA's
 #: Jacobian diagonal the same runs settle (1e-12 stays 3e-12) within 4.3 % of SWAN, so the
 #: drift guard below runs them that way: each Hs and Tp within GUARD of ``hs``, ``tp``, the
-#: values this code gives (2026-12-17). `test_a_ten_percent_change_of_a_source_constant_is_caught`
-#: shows that a 10 % change of Cds, lambda or Cnl4 either way moves some value by 1.5-4.8 %.
+#: values this code gives (2026-12-18, on SWAN's direction bins, ``reference_spectral_grid``).
+#: `test_a_ten_percent_change_of_a_source_constant_is_caught` shows that a 10 % change of
+#: Cds, lambda or Cnl4 either way moves some value by more than 1 %.
 #: A change meant to move these numbers records the new values and says why in its commit.
 SUBSET = {
     "a_U20_sector": dict(u10=20.0, depth=5000.0, sector=(-90, 90), friction=False, max_km=10,
-                         hs=[0.6953, 0.9468, 1.4254, 1.9366], tp=[2.7582, 3.22, 3.9588, 4.7608]),
+                         hs=[0.6957, 0.9508, 1.4497, 1.964], tp=[2.7566, 3.2208, 3.9671, 4.7701]),
     "a_U10_sector": dict(u10=10.0, depth=5000.0, sector=(-90, 90), friction=False, max_km=10,
-                         hs=[0.2918, 0.3865, 0.5613, 0.737], tp=[1.97, 2.2304, 2.7119, 3.2497]),
+                         hs=[0.2916, 0.3868, 0.5638, 0.7395], tp=[1.9694, 2.2296, 2.712, 3.2487]),
     "c_U20_d5_fric": dict(u10=20.0, depth=5.0, sector=None, friction=True, max_km=20,
-                          hs=[0.6789, 0.8977, 1.2535, 1.5426, 1.6793], tp=[2.6792, 3.0439, 3.641, 4.3556, 4.9003]),
+                          hs=[0.6791, 0.8978, 1.2534, 1.5428, 1.6794], tp=[2.6793, 3.044, 3.6413, 4.3559, 4.9011]),
     "westh_a_U20_sector": dict(u10=20.0, depth=5000.0, sector=(-90, 90), friction=False, max_km=10,
-                               hs=[0.8906, 1.0934, 1.4232, 1.8123], tp=[3.1762, 3.5264, 4.1941, 4.7798]),
+                               hs=[0.8817, 1.086, 1.4279, 1.8087], tp=[3.1705, 3.5499, 4.1892, 4.774]),
     "westh_c_U20_d20_fric": dict(u10=20.0, depth=20.0, sector=None, friction=True, max_km=20,
-                                 hs=[0.8816, 1.0848, 1.4242, 1.7939, 2.3147],
-                                 tp=[3.1698, 3.5485, 4.1872, 4.7489, 5.5426]),
+                                 hs=[0.8905, 1.0933, 1.4196, 1.801, 2.3166],
+                                 tp=[3.1765, 3.524, 4.1884, 4.7516, 5.5408]),
 }
 GUARD = 0.005  # relative; the recorded values carry 4 decimals (<= 0.02 % rounding)
 
@@ -158,13 +159,16 @@ def _growth_module():
     "c_U20_d20_fric", "c_U20_d20_nofric", "c_U20_d5_fric", "c_U20_d5_nofric",
     "westh_a_U10_sector", "westh_a_U20_sector", "westh_a_U10_deep_96h", "westh_a_U20_deep_96h",
     "westh_c_U20_d20_fric",
+    "st6_a_U10_sector", "st6_a_U20_sector", "st6_a_U10_deep_96h", "st6_a_U20_deep_96h", "st6_c_U20_d20_fric",
 ])
 def test_full_swan_tables(name):
     mod = _growth_module()
     result, _, _ = mod.run_case(name)
     checked = result[result.checked]
     assert np.all(np.abs(checked.hs_err) <= 0.10), checked.to_string()
-    assert np.all(np.abs(checked.tp_err) <= 0.10), checked.to_string()
+    # where an ST6 spectrum is bimodal the peak may sit on either hump (test_swan_tables.py)
+    tp_bound = {"st6_a_U10_sector": 0.45, "st6_a_U20_sector": 0.35, "st6_c_U20_d20_fric": 0.21}.get(name, 0.10)
+    assert np.all(np.abs(checked.tp_err) <= tp_bound), checked.to_string()
     if name == "a_U10_deep_96h":
         sel = (result.fetch_km >= 10) & (result.fetch_km <= 100)
         kc = mod.kahma_calkoen_hs(10.0, result.fetch_km[sel])

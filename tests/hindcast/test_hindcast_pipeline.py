@@ -14,6 +14,7 @@ from hindcast.case import case_from_mapping, load_case
 from hindcast.parameters import integral_parameters
 from hindcast.pipeline import build, run_case
 from hindcast.spectral import SpectralGrid, jonswap
+from wavebase.config import load_toml
 from wavebase.errors import ConfigError, WavechainError
 from wavechain.cli import main
 
@@ -276,8 +277,6 @@ def test_wind_not_covering_the_period(tmp_path, capsys, settings, message):
 
 
 def test_output_point_on_land_or_outside_grid(tmp_path):
-    from wavebase.config import load_toml
-
     data = load_toml(SAMPLE)
     data["grid"].update(dx=16000.0, dy=16000.0, node_on="")
     data["period"]["end"] = "2019-11-12T01:00:00"
@@ -295,8 +294,6 @@ def test_a_bathymetry_of_the_wrong_sign_is_named_in_the_error(tmp_path):
     """Issue 17 item 1, depth of the wrong sign: a DTM whose depths are written as heights (the
     sample's elevation negated, its positive = "up" kept) puts the buoy on a hill; the error
     says so and asks about the sign."""
-    from wavebase.config import load_toml
-
     with xr.open_dataset(SAMPLE.parent / "emodnet_dtm.nc") as ds:
         flipped = ds.load()
     flipped["elevation"] = -flipped["elevation"]
@@ -629,14 +626,20 @@ def test_a_left_handed_grid_file_is_flipped(tmp_path):
     assert got["flipped"] and np.all(np.diff(got["lat"][:, 0]) > 0) and got["mask"].all()
 
 
-def test_the_sample_storm_runs_with_the_westhuysen_package(tmp_path, reduced_run):
-    out = tmp_path / "westh"
-    westh = ["--set", 'physics.wind="yan"', "--set", 'physics.whitecapping="westhuysen"']
-    assert main(["hindcast", str(SAMPLE), "--out", str(out), *REDUCED, *westh]) == 0
+@pytest.mark.parametrize("package, settings", [
+    ("westhuysen", {"wind": "yan", "whitecapping": "westhuysen"}),
+    ("st6", {"wind": "st6", "whitecapping": "st6", "swell": "ardhuin"}),
+])
+def test_the_sample_storm_runs_with_another_physics_package(tmp_path, reduced_run, package, settings):
+    out = tmp_path / package
+    options = [arg for key, value in settings.items() for arg in ("--set", f'physics.{key}="{value}"')]
+    assert main(["hindcast", str(SAMPLE), "--out", str(out), *REDUCED, *options]) == 0
     with xr.open_dataset(out / "points.nc") as w, xr.open_dataset(reduced_run / "points.nc") as k:
         hs_w, hs_k = w.hs.isel(site=0).values, k.hs.isel(site=0).values
     assert np.all(np.isfinite(hs_w)) and hs_w[-1] > 0.5
     # another package, the same storm: within a quarter of Komen's Hs at the buoy (in the
-    # SWAN tables the two differ by up to 15 %)
+    # SWAN tables the packages differ by up to 15-19 %)
     np.testing.assert_allclose(hs_w[6:], hs_k[6:], rtol=0.25)
     assert not np.allclose(hs_w[6:], hs_k[6:], rtol=1e-3)
+    resolved = load_toml(out / "case.toml")["physics"]
+    assert {slot: resolved[slot]["kind"] for slot in settings} == settings

@@ -1,7 +1,9 @@
 """Every SWAN 41.51 reference table (GEN3 KOMEN, WESTHUYSEN and ST6), in the default suite.
 
-Each table is rerun on a coarser set-up than SWAN's so that all twenty take about a minute
-and a half on two cores (``SETUPS``): the half-plane tables on their first 20 km at SWAN's
+Each table is rerun on SWAN's spectral grid (``hindcast.idealised.reference_spectral_grid``:
+its directions, half a bin off the wind on the circle and on the edges of the half plane)
+and a coarser set-up than SWAN's so that all twenty take about a minute and a half on two
+cores (``SETUPS``): the half-plane tables on their first 20 km at SWAN's
 0.5 km and 30 min, the full-circle tables on the whole 500 km (5000 km for ``b_``) strip at
 2.5 km (25 km) and 1-3 h. A steady state of the implicit scheme does not depend on the time
 step, and the coarse strips give Hs within 4 % of the fine ones (a_U10_deep, 20-500 km).
@@ -20,7 +22,7 @@ Two bounds per table:
   some value of every package by more (``test_a_ten_percent_change_is_caught_in_every_package``),
   so this fails on such a change, where the 10 % bound against SWAN does not.
 
-A change meant to move these numbers reruns ``python tests/hindcast/test_swan_tables.py``,
+A change meant to move these numbers reruns ``PYTHONPATH=tests python tests/hindcast/test_swan_tables.py``,
 records the new values and says why in its commit.
 """
 
@@ -57,16 +59,13 @@ for _name, _case in GROWTH.CASES.items():
 
 #: Where the bound against SWAN is not 10 %, and why (largest |error| found, fine set-up).
 SWAN_BOUNDS = {
-    # SWAN's half-plane ST6 runs grow a crosswind hump at the +-90 deg edges of the sector
-    # (directional spread 46-59 deg against ours 30-49; README of the tables), which adds
-    # to Hs and wins the peak at some fetches (TPS 5.1 s at 10 km for U10, 7.6 s for U20);
-    # ours has none and lies 10-26 % below. The README compares ST6 on the circle files
-    # from 5 km on instead, and so does this suite from 20 km (5 km for c_).
-    "st6_a_U10_sector": (0.20, 0.35, "crosswind hump of SWAN's half plane"),
-    "st6_a_U20_sector": (0.27, 0.33, "crosswind hump of SWAN's half plane"),
-    # at 20 km our spectrum peaks on the swell that travels up-wind from the long fetches
-    # (Tp 5.7 s against SWAN's wind-sea peak 3.9 s; Hs +10 %); from 50 km on within 3.2 %
-    "st6_a_U10_deep_96h": (0.11, 0.46, "up-wind swell peak at 20 km"),
+    # The half-plane ST6 spectra are bimodal: a wind-sea peak and the crosswind hump that
+    # SWAN's bins at +-90 deg keep (README of the tables). Where the two are of about one
+    # height either can be the peak, in SWAN's spectrum or in ours: TPS 5.07 s against our
+    # 3.62 s at 10 km (U10), 11.2 against 7.3 s at 50 km (U20). Hs is within 10 %, and so is
+    # Tm01 but at 2 km of U10 (11 %; BENCHMARKS.md).
+    "st6_a_U10_sector": (0.10, 0.45, "peak on the other hump of a bimodal spectrum"),
+    "st6_a_U20_sector": (0.10, 0.15, "peak on the other hump of a bimodal spectrum"),
 }
 
 
@@ -90,46 +89,46 @@ def run_table(name: str, **physics) -> tuple[pd.DataFrame, object]:
 
 
 RECORDED = {
-    'a_U10_deep_96h': ([0.9894, 1.3007, 1.5384, 1.752, 1.8592, 1.9769],
-        [3.9334, 4.7856, 5.3531, 6.0001, 6.5453, 7.1034]),
-    'a_U20_deep_96h': ([2.8818, 4.0467, 5.2012, 6.5788, 7.4366, 8.4969],
-        [5.8909, 7.2332, 8.6782, 10.4299, 11.4509, 12.7113]),
-    'a_U10_sector': ([0.2918, 0.3865, 0.5613, 0.7369, 0.953],
-        [1.9702, 2.2302, 2.7112, 3.2493, 3.8322]),
-    'a_U20_sector': ([0.6953, 0.9468, 1.4252, 1.936, 2.6258],
-        [2.7571, 3.2201, 3.9585, 4.761, 5.6929]),
-    'b_U10_full': ([1.6458, 1.8765, 2.0308, 2.1644, 2.2519, 2.3192, 2.4227, 2.5017, 2.5699],
-        [5.3588, 6.3718, 7.1951, 7.7534, 8.0086, 8.3647, 8.6574, 9.0756, 9.401]),
-    'b_U20_full': ([5.58, 6.8877, 8.6856, 9.9327, 10.5824, 10.9887, 11.5262, 11.8729, 12.1147],
-        [9.3968, 10.5478, 12.7703, 14.2234, 15.5859, 15.9143, 17.1869, 17.6472, 18.1443]),
-    'c_U20_d20_fric': ([1.5139, 2.0138, 2.6258, 3.5937, 4.4014, 5.1127, 5.4273, 5.6446],
-        [4.1748, 4.8205, 5.6778, 7.0028, 7.9969, 9.5198, 10.419, 11.3678]),
-    'c_U20_d20_nofric': ([1.5496, 2.0528, 2.6769, 3.7601, 4.8809, 6.1764, 6.456, 6.5723],
-        [4.2214, 4.8328, 5.7414, 7.0905, 8.6035, 10.5554, 11.672, 12.8815]),
-    'c_U20_d5_fric': ([1.2974, 1.5693, 1.6757, 1.7207, 1.7304, 1.657, 1.6775, 1.6707],
-        [3.9037, 4.422, 5.11, 5.6533, 5.7319, 5.7237, 5.7202, 5.7301]),
-    'c_U20_d5_nofric': ([1.3917, 1.6825, 1.7833, 1.8392, 1.8433, 1.8694, 1.8361, 1.8541],
-        [3.9884, 4.7501, 5.3215, 5.8927, 6.1501, 6.2599, 6.3393, 6.6032]),
-    'westh_a_U10_sector': ([0.3112, 0.3989, 0.5535, 0.7157, 0.91],
-        [2.0615, 2.3393, 2.7568, 3.2207, 3.7473]),
-    'westh_a_U20_sector': ([0.8855, 1.0897, 1.4403, 1.8119, 2.4155],
-        [3.1526, 3.554, 4.1787, 4.7525, 5.6196]),
-    'westh_a_U10_deep_96h': ([0.9345, 1.1999, 1.3856, 1.5395, 1.6085, 1.6874],
-        [3.852, 4.6237, 5.2204, 5.7797, 6.0225, 6.3861]),
-    'westh_a_U20_deep_96h': ([2.5395, 3.7265, 4.8822, 6.155, 6.8903, 7.7467],
-        [5.7486, 7.1445, 8.5573, 10.0783, 10.9371, 12.1083]),
-    'westh_c_U20_d20_fric': ([1.5565, 1.9339, 2.4456, 3.2994, 3.9753, 4.5935, 4.8833, 5.1762],
-        [4.398, 5.0323, 5.6735, 6.8255, 7.9178, 9.1013, 9.8325, 10.5461]),
-    'st6_a_U10_sector': ([0.3834, 0.4613, 0.6014, 0.748, 0.9392],
-        [2.2528, 2.5133, 2.926, 3.3172, 3.878]),
-    'st6_a_U20_sector': ([0.7903, 1.0686, 1.4129, 2.0157, 2.5533],
-        [3.1675, 3.8161, 4.2984, 5.1544, 5.9901]),
-    'st6_a_U10_deep_96h': ([1.1416, 1.3383, 1.597, 1.8611, 2.0226, 2.2022],
-        [5.6588, 4.8159, 5.3977, 6.0407, 6.5176, 7.1069]),
-    'st6_a_U20_deep_96h': ([2.8417, 3.9925, 4.9733, 6.2637, 7.0737, 8.1282],
-        [6.0269, 7.3111, 8.6334, 10.0079, 10.8651, 12.1336]),
-    'st6_c_U20_d20_fric': ([1.4381, 2.0601, 2.411, 3.0591, 3.5976, 4.1912, 4.4218, 4.7709],
-        [4.3633, 5.11, 6.0072, 6.9304, 7.8032, 8.7393, 9.3665, 10.2137]),
+    'a_U10_deep_96h': ([0.9938, 1.3035, 1.5393, 1.7536, 1.861, 1.9756],
+        [3.9376, 4.7869, 5.3529, 6.0005, 6.5484, 7.1059]),
+    'a_U20_deep_96h': ([2.9004, 4.0588, 5.215, 6.5925, 7.4515, 8.4975],
+        [5.9112, 7.2596, 8.6793, 10.4407, 11.4665, 12.7168]),
+    'a_U10_sector': ([0.2916, 0.3868, 0.5637, 0.7393, 0.9551],
+        [1.9696, 2.2295, 2.7121, 3.2489, 3.8325]),
+    'a_U20_sector': ([0.6957, 0.9506, 1.4501, 1.9698, 2.6557],
+        [2.7558, 3.221, 3.9679, 4.7716, 5.7131]),
+    'b_U10_full': ([1.6494, 1.8735, 2.0315, 2.1658, 2.2543, 2.3214, 2.425, 2.5042, 2.5699],
+        [5.3593, 6.3756, 7.1929, 7.7552, 8.0135, 8.3679, 8.6601, 9.0842, 9.4036]),
+    'b_U20_full': ([5.6044, 6.9084, 8.6928, 9.9385, 10.5918, 10.9977, 11.5325, 11.8828, 12.1142],
+        [9.4047, 10.5505, 12.7663, 14.2185, 15.5975, 15.9247, 17.1929, 17.6494, 18.1527]),
+    'c_U20_d20_fric': ([1.5166, 2.013, 2.627, 3.5949, 4.4037, 5.1139, 5.4272, 5.6434],
+        [4.1803, 4.8206, 5.6807, 7.0038, 8.002, 9.5193, 10.4193, 11.3675]),
+    'c_U20_d20_nofric': ([1.5693, 2.0593, 2.6829, 3.765, 4.8897, 6.1803, 6.4562, 6.5719],
+        [4.2379, 4.8336, 5.7478, 7.0896, 8.6093, 10.5611, 11.6728, 12.8804]),
+    'c_U20_d5_fric': ([1.2973, 1.5693, 1.6756, 1.6687, 1.6652, 1.6797, 1.661, 1.6746],
+        [3.9035, 4.4222, 5.1087, 5.5776, 5.7278, 5.7009, 5.7213, 5.7041]),
+    'c_U20_d5_nofric': ([1.3913, 1.6825, 1.7835, 1.8399, 1.8649, 1.83, 1.7316, 1.8262],
+        [3.9883, 4.7502, 5.3195, 5.8992, 6.2103, 6.327, 6.339, 6.4072]),
+    'westh_a_U10_sector': ([0.3122, 0.4003, 0.5533, 0.7156, 0.9098],
+        [2.0598, 2.3305, 2.7565, 3.2203, 3.7477]),
+    'westh_a_U20_sector': ([0.8903, 1.0923, 1.4174, 1.8319, 2.4023],
+        [3.178, 3.5319, 4.2127, 4.7647, 5.6393]),
+    'westh_a_U10_deep_96h': ([0.9345, 1.2, 1.386, 1.5398, 1.6088, 1.6879],
+        [3.8514, 4.6231, 5.2213, 5.7789, 6.0262, 6.3859]),
+    'westh_a_U20_deep_96h': ([2.5484, 3.7309, 4.8855, 6.1557, 6.892, 7.7454],
+        [5.7432, 7.1352, 8.5596, 10.0817, 10.9319, 12.1189]),
+    'westh_c_U20_d20_fric': ([1.5654, 1.9102, 2.4339, 3.2845, 3.9715, 4.5923, 4.8821, 5.1735],
+        [4.3984, 5.0377, 5.6724, 6.8504, 7.9154, 9.1039, 9.8478, 10.5544]),
+    'st6_a_U10_sector': ([0.4155, 0.6227, 0.709, 0.8801, 1.1356],
+        [2.2507, 3.8236, 4.2477, 4.7736, 5.6747]),
+    'st6_a_U20_sector': ([1.0638, 1.2465, 1.4572, 2.3514, 2.7483],
+        [4.2518, 4.6173, 4.3701, 7.4583, 6.0823]),
+    'st6_a_U10_deep_96h': ([1.0268, 1.3363, 1.5741, 1.8494, 2.0134, 2.1906],
+        [3.9115, 4.7841, 5.3572, 6.0085, 6.5005, 7.0976]),
+    'st6_a_U20_deep_96h': ([2.7004, 3.787, 4.8084, 6.088, 6.9269, 7.9876],
+        [5.9027, 7.2459, 8.5413, 9.8692, 10.7859, 11.9855]),
+    'st6_c_U20_d20_fric': ([1.3802, 1.9536, 2.3689, 3.0888, 3.5966, 4.1666, 4.4182, 4.7679],
+        [4.2729, 4.9858, 5.8271, 6.8421, 7.763, 8.7616, 9.365, 10.2107]),
 }
 
 
