@@ -34,6 +34,8 @@ terms, one per slot (wind, whitecapping, swell, quadruplets, breaking, friction)
 any constant the term documents (``[physics.whitecapping] kind = "westhuysen"``, ``cds = 5e-5``;
 ``DIA.lambda_`` is ``lambda``; "none" stands for an unset optional constant such as the DIA's
 ``ursell_limit``), checked by the term itself; the resolved case writes every constant out.
+``limiter`` is SWAN's action limiter (``[physics.limiter] kind = "swan"``, ``fraction``,
+``alpha_pm``, ``qb_threshold``; ``true``/``false`` as in the first case files).
 SWAN 41.51's GEN3 KOMEN set is ``wind = "komen"``, ``whitecapping = "komen"``; GEN3 WESTHUYSEN
 ``wind = "yan"``, ``whitecapping = "westhuysen"``; GEN3 ST6 ``wind = "st6"``,
 ``whitecapping = "st6"``, ``swell = "ardhuin"`` (SSWELL ARDHUIN). ``linear_growth``,
@@ -344,7 +346,7 @@ class PhysicsConfig:
     breaking_gamma: float | None = None
     friction: str | dict = "jonswap"
     friction_cb: float | None = None
-    limiter: bool = True
+    limiter: bool | str | dict = True
     triads: bool = False
     refraction: bool = True
     initial: str = "default"
@@ -362,6 +364,9 @@ class PhysicsConfig:
             given = {key: (name, value) for key, value in shorthands.items() for s, name in [SHORTHANDS[key]]
                      if s == slot and value is not None}
             object.__setattr__(self, slot, _term_spec(slot, getattr(self, slot), given))
+        if isinstance(self.limiter, bool):  # the first case files' switch: SWAN's limiter or none
+            object.__setattr__(self, "limiter", "swan" if self.limiter else "none")
+        object.__setattr__(self, "limiter", _term_spec("limiter", self.limiter, {}))
         for key in SHORTHANDS:  # now held by the slot's table: one place
             object.__setattr__(self, key, None)
         if self.triads:
@@ -406,9 +411,7 @@ class PhysicsConfig:
         """The :class:`hindcast.sources.SourceTerms` of these switches (None if all off)."""
         from hindcast.sources import SourceTerms
 
-        kw = {slot: self.term(slot) for slot in TERM_SLOTS}
-        if self.limiter:
-            kw["limiter"] = REGISTRY["limiter"]["swan"]()
+        kw = {slot: self.term(slot) for slot in (*TERM_SLOTS, "limiter")}
         if all(v is None for v in kw.values()):
             return None
         return SourceTerms(**kw)

@@ -115,6 +115,15 @@ def test_physics_term_tables_set_each_constant_of_the_term():
     terms = build(data).physics.source_terms()
     assert terms.wind == Donelan2006(windscaling=28.0) and terms.whitecapping == Rogers2012()
     assert terms.swell == Ardhuin2010Swell()
+    # SWAN's limiter: a table of its own too, and the old switch still reads
+    data = sample_data()
+    data["physics"]["limiter"] = {"kind": "swan", "fraction": 0.2}
+    assert build(data).physics.source_terms().limiter.fraction == 0.2
+    data["physics"]["limiter"] = False
+    assert build(data).physics.source_terms().limiter is None
+    with pytest.raises(ConfigError, match=r"\[physics.limiter\] ActionLimiter.fraction: expected a positive"):
+        data["physics"]["limiter"] = {"kind": "swan", "fraction": 0.0}
+        build(data)
 
 
 @pytest.mark.parametrize("physics, message", [
