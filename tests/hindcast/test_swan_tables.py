@@ -20,7 +20,9 @@ Two bounds per table:
 * against the values this code gave when they were recorded (``RECORDED``, 2026-12-18):
   0.5 % (``GUARD``). A 10 % change of a whitecapping constant, of lambda or of Cnl4 moves
   some value of every package by more (``test_a_ten_percent_change_is_caught_in_every_package``),
-  so this fails on such a change, where the 10 % bound against SWAN does not.
+  so this fails on such a change, where the 10 % bound against SWAN does not. A 1e-12
+  change of U10 moves these values by 4.7e-4 at most (ST6 half plane, U10), 1e-11 in most
+  tables.
 
 A change meant to move these numbers reruns ``PYTHONPATH=tests python tests/hindcast/test_swan_tables.py``,
 records the new values and says why in its commit.
