@@ -532,12 +532,25 @@ def load_case(path: str | Path, overrides: Mapping[str, Any] | None = None) -> C
 
 
 def apply_overrides(data: Mapping[str, Any], overrides: Mapping[str, Any]) -> dict:
-    """A copy of a case mapping with ``"table.key": value`` entries replaced (one level)."""
+    """A copy of a case mapping with ``"table.key": value`` entries replaced, or
+    ``"physics.<slot>.constant": value`` for one constant of a source term (the slot's name
+    becomes ``{kind = name}`` first, so ``physics.whitecapping.cds=3e-5`` works either way)."""
     out = {k: (dict(v) if isinstance(v, Mapping) else v) for k, v in data.items()}
     for key, value in overrides.items():
-        if key.count(".") != 1:
-            raise ConfigError(f"--set {key}: expected TABLE.KEY=VALUE, e.g. grid.dx=8000")
-        table, name = key.split(".")
+        parts = key.split(".")
+        if len(parts) == 3 and parts[0] == "physics" and parts[1] in (*TERM_SLOTS, "limiter"):
+            table, slot, name = parts
+            physics = out.setdefault(table, {})
+            term = physics.get(slot, PhysicsConfig.__dataclass_fields__[slot].default)
+            if isinstance(term, bool):  # the limiter's old switch
+                term = "swan" if term else "none"
+            physics[slot] = {"kind": term} if isinstance(term, str) else dict(term)
+            physics[slot][name] = value
+            continue
+        if len(parts) != 2:
+            raise ConfigError(f"--set {key}: expected TABLE.KEY=VALUE (e.g. grid.dx=8000) or "
+                              f"physics.SLOT.CONSTANT=VALUE (e.g. physics.whitecapping.cds=3e-5)")
+        table, name = parts
         out.setdefault(table, {})
         if not isinstance(out[table], dict):
             raise ConfigError(f"--set {key}: [{table}] is not a table")

@@ -125,7 +125,8 @@ def register(subparsers) -> None:
     p.add_argument("--resume", action="store_true",
                    help="continue an interrupted run from the hot start in RUN_DIR (same case and options)")
     p.add_argument("--set", action="append", metavar="TABLE.KEY=VALUE",
-                   help="override a case key, TOML value, e.g. --set spectral.nfreq=20 (repeatable; units of the case)")
+                   help="override a case key, TOML value, e.g. --set spectral.nfreq=20, or one constant of a source "
+                        "term, e.g. --set physics.whitecapping.cds=3e-5 (repeatable; units of the case)")
     p.add_argument("--dx", type=float, metavar="M", help="grid spacing in m for dx and dy (overrides [grid])")
     p.add_argument("--hours", type=float, metavar="H", help="run only the first H hours (h) of the period")
     p.add_argument("--stop-after", type=int, metavar="N", dest="stop_after",

@@ -166,6 +166,14 @@ def test_overrides_and_durations():
     assert case.grid.dx == 8000.0 and case.period.nsteps == 18
     with pytest.raises(ConfigError, match="expected TABLE.KEY=VALUE"):
         apply_overrides(sample_data(), {"dx": 1.0})
+    with pytest.raises(ConfigError, match=r"or physics.SLOT.CONSTANT=VALUE"):
+        apply_overrides(sample_data(), {"grid.dx.x": 1.0})
+    # one constant of a term, whether the slot was a name or a table
+    terms = build(apply_overrides(sample_data(), {"physics.whitecapping.cds": 3e-5, "physics.limiter.fraction": 0.2,
+                                                  "physics.quadruplets.lambda": 0.24})).physics.source_terms()
+    assert terms.whitecapping.cds == 3e-5 and terms.limiter.fraction == 0.2 and terms.quadruplets.lambda_ == 0.24
+    with pytest.raises(ConfigError, match=r"\[physics.whitecapping\]: unknown constant\(s\) cdz"):
+        build(apply_overrides(sample_data(), {"physics.whitecapping.cdz": 3e-5}))
     assert parse_duration("31d", "--windows") == 31 * 86400.0
     assert parse_duration("6h", "--spinup") == 21600.0 and parse_duration("90m", "x") == 5400.0
     assert parse_duration("600", "x") == 600.0
