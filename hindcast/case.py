@@ -361,8 +361,8 @@ class PhysicsConfig:
             if shorthands[key] is not None:
                 positive(f"[physics] {key}", shorthands[key], "m2 s-3" if key == "friction_cb" else "-")
         for slot in TERM_SLOTS:
-            given = {key: (name, value) for key, value in shorthands.items() for s, name in [SHORTHANDS[key]]
-                     if s == slot and value is not None}
+            given = {key: (SHORTHANDS[key][1], value) for key, value in shorthands.items()
+                     if SHORTHANDS[key][0] == slot and value is not None}
             object.__setattr__(self, slot, _term_spec(slot, getattr(self, slot), given))
         if isinstance(self.limiter, bool):  # the first case files' switch: SWAN's limiter or none
             object.__setattr__(self, "limiter", "swan" if self.limiter else "none")

@@ -69,6 +69,17 @@ def hwang_friction_velocity(u10: float) -> float:
     return math.sqrt(hwang_drag(u10)) * u10
 
 
+@numba.njit(cache=True, inline="always")
+def _linear_coefficient(s, sigma_pm, linear_a, g):
+    """a / (2 pi g^2) exp(-min(2, sigma_PM / sigma)^4) of the linear term at sigma >= 0.7
+    sigma_PM, 0 below that and when ``linear_a`` is 0 (module docstring): A = this times
+    (u* max(0, cos))^4."""
+    if linear_a > 0.0 and s >= 0.7 * sigma_pm:
+        arg = min(2.0, sigma_pm / s)
+        return linear_a / (2.0 * math.pi * g * g) * math.exp(-(arg**4))
+    return 0.0
+
+
 #: The growth-rate forms of :func:`_wind_kernel`.
 SNYDER_KOMEN, YAN = 0, 1
 
@@ -95,12 +106,7 @@ def _wind_kernel(energy, state, cos_theta, sin_theta, form, coef, critical, line
         for i in range(nfreq):
             s = sigma[i]
             x = ustar * k[n, i] / s
-            if linear_a > 0.0 and s >= 0.7 * sigma_pm:
-                arg = min(2.0, sigma_pm / s)
-                filt = math.exp(-(arg**4))
-                a0 = linear_a / (2.0 * math.pi * g * g) * filt
-            else:
-                a0 = 0.0
+            a0 = _linear_coefficient(s, sigma_pm, linear_a, g)
             slope = coef[0] * x * x + coef[1] * x + coef[2] if form == YAN else 0.0
             for j in range(ndir):
                 cosdif = cos_theta[j] * cos_w + sin_theta[j] * sin_w
@@ -374,10 +380,9 @@ def _donelan_kernel(energy, state, constants, tail_sigma, nchunk, source, diagon
                     s = sigma[i]
                     for j in range(ndir):
                         linear[i, j] = 0.0
-                    if s < 0.7 * sigma_pm:
+                    a0 = _linear_coefficient(s, sigma_pm, linear_a, g)
+                    if a0 == 0.0:
                         continue
-                    arg = min(2.0, sigma_pm / s)
-                    a0 = linear_a / (2.0 * math.pi * g * g) * math.exp(-(arg**4))
                     f_hz = s / (2.0 * math.pi)
                     if f_hz > 1.0:
                         a0 *= f_hz**-3
