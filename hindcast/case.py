@@ -273,9 +273,10 @@ def _constant_key(field_name: str) -> str:
     return _RESERVED.get(field_name, field_name)
 
 
-def _check_constant(where: str, value, default):
+def _check_constant(where: str, value, default, optional: bool):
     """A TOML value for a term constant whose default is ``default`` (type check only; the
-    term checks the range). ``"none"`` stands for Python's None, which TOML cannot write."""
+    term checks the range). ``"none"`` stands for Python's None, which TOML cannot write,
+    where the constant may be None (``optional``)."""
     if isinstance(default, bool):
         if not isinstance(value, bool):
             raise ConfigError(f"{where}: expected true or false, got {value!r}")
@@ -284,10 +285,11 @@ def _check_constant(where: str, value, default):
         if not isinstance(value, str):
             raise ConfigError(f"{where}: expected a string, got {value!r}")
         return value
-    if value == "none" and default is not None:
+    if value == "none" and optional:
         return None
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ConfigError(f"{where}: expected a number, got {value!r}")
+        expected = "a number or 'none'" if optional else "a number"
+        raise ConfigError(f"{where}: expected {expected}, got {value!r}")
     return float(value)
 
 
@@ -316,7 +318,8 @@ def _term_spec(slot: str, value, shorthand: dict) -> dict | str:
                           f"valid: {', '.join(sorted(fields))}")
     params = {}
     for key, value in table.items():
-        params[fields[key].name] = _check_constant(f"{where} {key}", value, fields[key].default)
+        f = fields[key]
+        params[f.name] = _check_constant(f"{where} {key}", value, f.default, "None" in str(f.type))
     for key, (name, value) in shorthand.items():
         if name not in fields:
             continue
