@@ -21,9 +21,13 @@ and the source spread back onto those bins with the same weights (gathered form 
 On a logarithmic grid the weights make the transfer conserve sum(S dsigma dtheta) exactly
 whenever all bins involved lie on the grid. Outside the grid (SWAN's "unfolded" spectrum):
 below the lowest frequency E = 0; above the highest frequency the diagnostic tail
-``E[M + n] = E[M] r^(-p n)``, p = 4; with a full circle directions wrap, with a sector
-E = 0 outside it by default; SWAN's SWSNL1/2 wrap the direction index of a sector as if
-it were a circle (``wrap_sector=True`` reproduces that).
+``E[M + n] = E[M] r^(-p n)``, p = 4; with a full circle directions wrap. On a sector they
+wrap too by default, as in SWAN's SWSNL1/2, which fill the unfolded spectrum with the
+direction index taken modulo the sector's number of directions, as if the sector were a
+circle. That is what SWAN's sector runs compute: on the ST6 half-plane reference tables
+it is the difference between Tp within 1 % of SWAN's and 45 % off (BENCHMARKS.md).
+``wrap_sector=False`` puts E = 0 outside the sector instead, so that energy the
+interactions move past an edge is lost.
 
 Shallow-water scaling (Hasselmann & Hasselmann 1981 fit by Komen et al. 1994; SWAN
 PQUAD(3..5)) with SWAN's lower limit on k_p d:
@@ -369,8 +373,8 @@ class DIA(SourceTermBase):
         What goes into the diagonal (see the module docstring); default "patankar" (SWAN's
         default iquad = 2).
     wrap_sector : bool
-        On a directional sector, wrap the direction index as SWAN does (default False:
-        no energy outside the sector).
+        On a directional sector, wrap the direction index as SWAN does (default True);
+        False: no energy outside the sector.
 
     Raises
     ------
@@ -389,7 +393,7 @@ class DIA(SourceTermBase):
     ursell_limit: float | None = 10.0
     tail_power: float = TAIL_POWER
     implicit: str = "patankar"
-    wrap_sector: bool = False
+    wrap_sector: bool = True
 
     def __post_init__(self):
         self._require("lambda_", 0.0 < self.lambda_ < 0.5, "a quadruplet parameter lambda in (0, 0.5)")

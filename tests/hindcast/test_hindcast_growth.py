@@ -31,26 +31,27 @@ def _check(ds, table, tol=0.10):
 
 #: The default suite's subset of the SWAN 41.51 tables (GEN3 KOMEN, and GEN3 WESTHUYSEN for
 #: the ``westh_`` ones): short fetches, 24 h at SWAN's 30 min. With the default physics our
-#: largest differences from SWAN there are 4.2 % in Hs (a_U10_sector, 1 km) and 1.3 % in Tp;
+#: largest differences from SWAN there are 4.6 % in Hs (a_U10_sector, 1 km) and 1.0 % in Tp;
 #: the bound is 6 %. These runs are sensitive to round-off through the DIA's default
 #: (Patankar) diagonal: a 1e-15 relative change of U10 moves Hs by up to 0.4 % and Tp by up
 #: to 0.5 % after 24 h, 1e-12 by 0.8 % and 1.5 % (the perturbation grows about twofold a step
 #: until the limiter bounds it), as much as a 10 % change of Cnl4 does. With the DIA's
 #: Jacobian diagonal the same runs settle (1e-12 stays 3e-12) within 4.3 % of SWAN, so the
 #: drift guard below runs them that way: each Hs and Tp within GUARD of ``hs``, ``tp``, the
-#: values this code gives (2026-12-18, on SWAN's direction bins, ``reference_spectral_grid``).
+#: values this code gives (2026-12-18, on SWAN's direction bins, ``reference_spectral_grid``;
+#: the three half-plane rows re-recorded the same day for the DIA's sector wrap, SWAN's).
 #: `test_a_ten_percent_change_of_a_source_constant_is_caught` shows that a 10 % change of
 #: Cds, lambda or Cnl4 either way moves some value by more than 1 %.
 #: A change meant to move these numbers records the new values and says why in its commit.
 SUBSET = {
     "a_U20_sector": dict(u10=20.0, depth=5000.0, sector=(-90, 90), friction=False, max_km=10,
-                         hs=[0.6957, 0.9508, 1.4497, 1.964], tp=[2.7566, 3.2208, 3.9671, 4.7701]),
+                         hs=[0.6953, 0.9546, 1.4743, 2.0104], tp=[2.7522, 3.2211, 3.976, 4.7958]),
     "a_U10_sector": dict(u10=10.0, depth=5000.0, sector=(-90, 90), friction=False, max_km=10,
-                         hs=[0.2916, 0.3868, 0.5638, 0.7395], tp=[1.9694, 2.2296, 2.712, 3.2487]),
+                         hs=[0.2908, 0.3862, 0.5654, 0.7423], tp=[1.968, 2.2281, 2.7124, 3.25]),
     "c_U20_d5_fric": dict(u10=20.0, depth=5.0, sector=None, friction=True, max_km=20,
                           hs=[0.6791, 0.8978, 1.2534, 1.5416, 1.6752], tp=[2.6793, 3.044, 3.6413, 4.3561, 4.93]),
     "westh_a_U20_sector": dict(u10=20.0, depth=5000.0, sector=(-90, 90), friction=False, max_km=10,
-                               hs=[0.8817, 1.086, 1.4279, 1.8087], tp=[3.1705, 3.5499, 4.1892, 4.774]),
+                               hs=[0.8813, 1.0838, 1.4297, 1.8087], tp=[3.1694, 3.5502, 4.1837, 4.7751]),
     "westh_c_U20_d20_fric": dict(u10=20.0, depth=20.0, sector=None, friction=True, max_km=20,
                                  hs=[0.8905, 1.0933, 1.4196, 1.801, 2.3166],
                                  tp=[3.1765, 3.524, 4.1884, 4.7516, 5.5408]),

@@ -86,14 +86,16 @@ def test_kernel_matches_naive_on_a_sector():
     theta = np.deg2rad(np.arange(-85.0, 90.0, 10.0))
     state = make_state(sigma, theta, [50.0], 10.0, 0.0)
     energy = np.ascontiguousarray(rng.uniform(0.1, 1.0, (1, nfreq, theta.size)) * 0.02)
-    source, diag = DIA(ursell_limit=None, implicit="jacobian")(energy, state)
+    # no energy outside the sector
+    source, diag = DIA(ursell_limit=None, implicit="jacobian", wrap_sector=False)(energy, state)
     s_ref, d_ref = naive.dia(energy[0].tolist(), sigma, theta, 50.0, state.k[0], full_circle=False)
     np.testing.assert_allclose(source[0], s_ref, rtol=1e-9, atol=1e-12 * np.abs(s_ref).max())
     np.testing.assert_allclose(diag[0], d_ref, rtol=1e-9, atol=1e-12 * np.abs(d_ref).max())
-    # SWAN's own treatment of a sector: direction index wrapped as on a circle
-    wrapped, _ = DIA(ursell_limit=None, wrap_sector=True)(energy, state)
+    # the default, SWAN's own treatment of a sector: direction index wrapped as on a circle
+    wrapped, _ = DIA(ursell_limit=None)(energy, state)
     w_ref, _ = naive.dia(energy[0].tolist(), sigma, theta, 50.0, state.k[0], full_circle=True)
     np.testing.assert_allclose(wrapped[0], w_ref, rtol=1e-9, atol=1e-12 * np.abs(w_ref).max())
+    assert np.abs(wrapped[0] - source[0]).max() > 0.1 * np.abs(s_ref).max()
 
 
 def test_shallow_water_factor_and_deep_water_limit():
