@@ -9,6 +9,14 @@ distributed over the spectrum in proportion to the energy,
     S_br(sigma, theta) = D_tot E(sigma, theta) / E_tot = -W E,
     W = alpha sigma_01 Q_b / (pi BB),      BB = 8 E_tot / H_max^2 = (H_rms / H_max)^2.
 
+Where the waves are higher than the bore model allows (BB >= 1, so Q_b = 1), SWAN 41.51
+(swancom2 SSURF; the limit H_rms -> H_max, Q_b -> 1 in the notes of its SWCAP) holds the
+rate at its value at BB = 1, ``W = alpha sigma_01 / pi``, instead of letting it fall as 1 / BB
+with D_tot frozen at its Q_b = 1 value: the dissipation then grows with the energy. The two
+agree at BB = 1. The difference matters next to a shoreline, where the flux arrives
+faster than D_tot ~ H_max^2 ~ d^2 can take it: on a 1:50 beach with 1/BB, H_s reached
+1.9 d at 0.1 m depth (BENCHMARKS.md).
+
 ``E_tot`` (with the diagnostic tail) and ``sigma_01 = m1 / m0`` (SWAN SMEBRK) come from
 :mod:`hindcast.sources._integrals`. The fraction of breaking waves solves the implicit
 relation ``(1 - Q_b) / ln Q_b = -BB``; SWAN (swancom3 FRABRE) does not iterate but takes
@@ -27,7 +35,7 @@ positive because
 
 with ``dQ_b/dBB = Q_b (1 - Q_b) / (BB (BB - Q_b))`` from differentiating the implicit relation
 and using it again (BB is SWAN's script B; the tests check it against a central difference of
-D_tot). It tends to -2 W as BB -> 1 and is 0 where Q_b = 1.
+D_tot). It tends to -2 W as BB -> 1 from below; from BB = 1 on it is 0 (SWAN's SbrD).
 So the source is ``-W E^n`` and the diagonal ``-W + dS/dE``. The Picard form (diagonal ``-W``,
 Q_b held fixed; used here before 2026-12-18) has the same fixed point, but at a 10-minute step
 it alternated between two states from step to step at the breaking nodes of the sample storm
@@ -79,9 +87,14 @@ def _breaking_kernel(energy, sigma, dsigma, dtheta, k, depth, alpha, gamma, tail
         qb = fraction_of_breaking(bb)
         if qb <= 0.0:
             continue
-        rate = alpha * (m1 / m0) * qb / (math.pi * bb)
-        # dS/dE = D~ + (dD~/dB) B = D~ (1 - Q_b) / (B - Q_b) (module docstring); 0 once Q_b = 1
-        slope = rate * (1.0 - qb) / (bb - qb) if qb < 1.0 and bb > qb else 0.0
+        if bb >= 1.0:
+            # H_rms >= H_max: SWAN's W = alpha sigma_01 / pi, no 1 / BB (module docstring)
+            rate = alpha * (m1 / m0) / math.pi
+            slope = 0.0
+        else:
+            rate = alpha * (m1 / m0) * qb / (math.pi * bb)
+            # dS/dE = D~ + (dD~/dB) B = D~ (1 - Q_b) / (B - Q_b) (module docstring)
+            slope = rate * (1.0 - qb) / (bb - qb) if bb > qb else 0.0
         for i in range(nfreq):
             for j in range(ndir):
                 source[n, i, j] -= rate * energy[n, i, j]

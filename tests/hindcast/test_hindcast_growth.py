@@ -144,6 +144,11 @@ def test_battjes_janssen_saturates_on_a_beach():
     inner = depth[wet] < 0.6
     assert np.all(hrms[inner] / (0.73 * depth[wet][inner]) > 0.8)
     assert hs[wet][-1] < 0.2 * hs[0]
+    # next to the shoreline H_rms passes H_max (BB > 1), where SWAN's rate alpha sigma_01 / pi
+    # keeps dissipating in proportion to E: from 0.2 m to 0.05 m depth Hs falls by 43 % (by
+    # 16 % with the bore formula's W ~ 1 / BB there, which left Hs/d at 1.9 at 0.1 m)
+    at = [int(np.argmin(np.abs(depth - d))) for d in (0.2, 0.05)]
+    assert hs[at[1]] < 0.7 * hs[at[0]]
     unbroken = shoaling(4.0, 1.0 / 50.0, 8.0, 2.0)
     assert np.all(unbroken.hs.values[wet] >= hs[wet] - 1e-9)
     assert unbroken.hs.values[wet][-1] > hs[0]

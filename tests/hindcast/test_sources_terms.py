@@ -305,6 +305,8 @@ def test_breaking_kernel_matches_naive_random():
         bb = 8 * m0 / (0.73 * state.depth[n]) ** 2
         qb = fraction_of_breaking(bb)
         d_tot = 0.25 * qb * (m1 / m0) / (2 * math.pi) * (0.73 * state.depth[n]) ** 2
+        if bb >= 1.0:  # SWAN's rate above H_max: alpha sigma_01 / pi
+            d_tot = (m1 / m0) / math.pi * m0
         np.testing.assert_allclose(source[n], -d_tot * energy[n] / m0, rtol=1e-11, atol=1e-300)
 
 
@@ -329,11 +331,30 @@ def test_breaking_diagonal_is_swans_newton_derivative():
         assert -(m1 / m0) / math.pi * exact_q * (1 - exact_q) / (bb * (bb - exact_q)) == \
             pytest.approx(derivative, rel=1e-5)
         assert slope == pytest.approx(derivative, rel=0.01)  # SWAN's one-step Q_b: within 0.7 % of the exact one
-    energy, state = one_node(depth=1.0, hs=3.0)  # saturated: Q_b = 1, D_tot no longer grows with E
+    energy, state = one_node(depth=1.0, hs=3.0)  # saturated: Q_b = 1, no Newton term
     source, diag = BattjesJanssen1978()(energy, state)
     on = energy[0] > 0
     assert BattjesJanssen1978().fraction(energy, state)[0] == 1.0
     np.testing.assert_allclose(diag[0][on], source[0][on] / energy[0][on], rtol=1e-12)
+
+
+def test_breaking_above_h_max_takes_swans_rate():
+    """Where H_rms >= H_max (BB >= 1) SWAN 41.51's SSURF takes W = alpha sigma_01 / pi, the
+    rate at BB = 1, so that D_tot grows with E (the bore formula alone would freeze D_tot at
+    its Q_b = 1 value and let W fall as 1 / BB). Continuous at BB = 1."""
+    for hrms_over_hmax in (1.0, 1.3, 2.0, 4.0):
+        energy, state, source, diag, m0, m1, hmax, bb, qb = _breaking_node(hrms_over_hmax)
+        assert bb >= 1.0 - 1e-9 and qb == 1.0
+        w_rate = (m1 / m0) / math.pi
+        np.testing.assert_allclose(source[0], -w_rate * energy[0], rtol=1e-9)
+        np.testing.assert_allclose(diag[0], -w_rate, rtol=1e-9)  # SWAN's SbrD = 0
+        # D_tot = W E_tot: proportional to the energy, BB times the bore formula's at Q_b = 1
+        assert w_rate * m0 == pytest.approx(bb * 0.25 * (m1 / m0) / (2 * math.pi) * hmax**2, rel=1e-9)
+    below = _breaking_node(0.99999)
+    above = _breaking_node(1.00001)
+    rate_below = below[2][0, 10, 0] / below[0][0, 10, 0]
+    rate_above = above[2][0, 10, 0] / above[0][0, 10, 0]
+    assert rate_below == pytest.approx(rate_above, rel=1e-3)
 
 
 def test_breaking_nodes_do_not_alternate_from_step_to_step():
