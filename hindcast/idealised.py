@@ -18,6 +18,8 @@
 
 from __future__ import annotations
 
+from collections import deque
+
 import numpy as np
 import xarray as xr
 
@@ -69,10 +71,17 @@ def _physics(friction: bool = True, **overrides):
     return SourceTerms.swan_gen3_komen(**overrides)
 
 
+#: relative rise and fall of Hs that make a swing (``fetch_limited``'s ``hs_swing``): the ST6
+#: tables' shortest fetches swing by 2.5 % (their README) where the default DIA's
+#: step-to-step jitter of a growing sea is a few 1e-3 (BENCHMARKS.md)
+SWING = 1e-2
+
+
 def fetch_limited(u10: float, depth: float, fetch_km, dx_km: float = 0.5, sector=None,
                   friction: bool = True, dt: float = 1800.0, max_hours: float = 96.0,
                   steady_tol: float = 1e-3, spectral: SpectralGrid | None = None,
-                  domain_km: float | None = None, **physics) -> xr.Dataset:
+                  domain_km: float | None = None, envelope_hours: float = 0.0,
+                  **physics) -> xr.Dataset:
     """Steady fetch-limited growth under a uniform wind.
 
     Parameters
@@ -106,11 +115,19 @@ def fetch_limited(u10: float, depth: float, fetch_km, dx_km: float = 0.5, sector
         for the b tables); e.g. U10 = 10 m/s at 1 km gives Hs 0.34 m on a 100 km strip
         against SWAN's 0.37 m on 500 km. The half plane (``sector=(-90, 90)``) has no
         up-wind travel and no such dependence.
+    envelope_hours : float
+        If positive, also report the smallest and largest Hs and Tp at each fetch over the
+        last ``envelope_hours`` (h) of the run, every step: where a state does not settle
+        but keeps swinging between two spectra (the ST6 tables' shortest fetches, whose
+        README reports SWAN's own Hs going up and down by 2.5 %), one snapshot is one phase.
 
     Returns
     -------
     xarray.Dataset
         ``hs`` (m), ``tp``, ``tm01``, ``tm02`` (s), ``dspr`` (deg) on coordinate ``fetch_km``;
+        with ``envelope_hours``, also ``hs_min``, ``hs_max`` (m), ``tp_min``, ``tp_max`` (s) and
+        ``hs_swing`` (1 where Hs both rose and fell by more than ``SWING`` of itself: a swing, where
+        a growing or decaying sea only drifts one way);
         attributes ``hours`` (simulated) and ``steady`` (bool as int).
 
     Raises
@@ -121,6 +138,8 @@ def fetch_limited(u10: float, depth: float, fetch_km, dx_km: float = 0.5, sector
     positive("u10", u10, "m/s")
     positive("depth", depth, "m")
     positive("dx_km", dx_km, "km")
+    if not (np.isfinite(envelope_hours) and envelope_hours >= 0.0):
+        raise ValueError(f"envelope_hours: expected a duration >= 0 h, got {envelope_hours}")
     fetches = np.atleast_1d(np.asarray(fetch_km, float))
     if np.any(~(fetches > 0)):
         raise ValueError(f"fetch_km: expected positive fetches (km), got {fetch_km}")
@@ -147,18 +166,40 @@ def fetch_limited(u10: float, depth: float, fetch_km, dx_km: float = 0.5, sector
             return STOP
         return None
 
-    sim.advance(0, nsteps_max, [Every(per_window, steady_over_the_window)])
-    steady = window["steady"]
-    par = integral_parameters(sim.energy, sp)
-    x_km = grid.x[0] / 1000.0
     if np.ndim(fetch_km) == 0:
         idx = np.arange(1, min(int(np.ceil(fetches.max() / dx_km - 1e-9)), nx - 1) + 1)
     else:
         idx = np.clip(np.rint(fetches / dx_km).astype(int), 0, nx - 1)
+    callbacks = [Every(per_window, steady_over_the_window)]
+    nkeep = int(np.ceil(envelope_hours * 3600.0 / dt)) if envelope_hours > 0 else 0
+    recent = deque(maxlen=max(nkeep, 1))
+    if nkeep:
+        def record(sim):
+            p = integral_parameters(sim.energy, sp)
+            recent.append((p["hs"].ravel()[idx], p["tp"].ravel()[idx]))
+
+        callbacks.insert(0, Every(1, record))
+    sim.advance(0, nsteps_max, callbacks)
+    steady = window["steady"]
+    par = integral_parameters(sim.energy, sp)
+    x_km = grid.x[0] / 1000.0
     coords = {"fetch_km": ("fetch_km", x_km[idx], dict(long_name="fetch", units="km"))}
     names = {"hs": "m", "tp": "s", "tm01": "s", "tm02": "s", "dspr": "degree"}
     ds = xr.Dataset({k: ("fetch_km", par[k].ravel()[idx], dict(units=u)) for k, u in names.items()},
                     coords=coords)
+    if nkeep:
+        hs_t = np.array([r[0] for r in recent])
+        tp_t = np.array([r[1] for r in recent])
+        hours = float(len(recent) * dt / 3600.0)
+        for name, values, unit in (("hs_min", hs_t.min(0), "m"), ("hs_max", hs_t.max(0), "m"),
+                                   ("tp_min", tp_t.min(0), "s"), ("tp_max", tp_t.max(0), "s")):
+            ds[name] = ("fetch_km", values, dict(units=unit, hours=hours))
+        # a swing, not a drift: Hs both fell from a high and rose from a low by more than SWING
+        fell = np.max(np.maximum.accumulate(hs_t, axis=0) - hs_t, axis=0)
+        rose = np.max(hs_t - np.minimum.accumulate(hs_t, axis=0), axis=0)
+        scale = SWING * np.maximum(hs_t.mean(0), 1e-12)
+        ds["hs_swing"] = ("fetch_km", ((fell > scale) & (rose > scale)).astype(np.int8),
+                          dict(units="1", hours=hours, long_name=f"Hs rose and fell by more than {SWING:g} of itself"))
     ds.attrs.update(u10=u10, depth=depth, dx_km=dx_km, dt=dt, hours=sim.elapsed / 3600.0,
                     steady=int(steady), sector=str(sector))
     return ds

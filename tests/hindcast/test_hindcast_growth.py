@@ -172,9 +172,9 @@ def test_full_swan_tables(name):
     result, _, _ = mod.run_case(name)
     checked = result[result.checked]
     assert np.all(np.abs(checked.hs_err) <= 0.10), checked.to_string()
-    # where an ST6 spectrum is bimodal the peak may sit on either hump (test_swan_tables.py)
-    tp_bound = {"st6_a_U10_sector": 0.45, "st6_a_U20_sector": 0.35, "st6_c_U20_d20_fric": 0.21}.get(name, 0.10)
-    assert np.all(np.abs(checked.tp_err) <= tp_bound), checked.to_string()
+    # where SWAN's row has not settled, against the range of ours over the last 48 h (the
+    # benchmark's run_case)
+    assert np.all(np.abs(checked.tp_err) <= 0.10), checked.to_string()
     if name == "a_U10_deep_96h":
         sel = (result.fetch_km >= 10) & (result.fetch_km <= 100)
         kc = mod.kahma_calkoen_hs(10.0, result.fetch_km[sel])
@@ -194,6 +194,14 @@ def test_idealised_api_names_units_and_unknown_physics_keys():
         shoaling(20.0, 1 / 50, 8.0, 1.0, baz=3)
     with pytest.raises(ValueError, match="domain_km: expected at least the longest fetch"):
         fetch_limited(10.0, 5000.0, [1.0, 5.0], domain_km=2.0)
+    with pytest.raises(ValueError, match="envelope_hours: expected a duration >= 0 h"):
+        fetch_limited(10.0, 5000.0, [1.0], envelope_hours=-1.0)
+    # the range over the last hours of a growing sea: the last value is its top
+    growing = fetch_limited(10.0, 5000.0, [1.0, 2.0], dx_km=1.0, max_hours=3.0, envelope_hours=1.0)
+    assert np.all(growing.hs_min.values < growing.hs_max.values)
+    np.testing.assert_array_equal(growing.hs_max.values, growing.hs.values)
+    assert not growing.hs_swing.values.any()  # a drift, not a swing
+    assert growing.tp_min.attrs == {"units": "s", "hours": 1.0}
     # a strip longer than the fetches asked for: output still only at those fetches
     long_strip = fetch_limited(10.0, 5000.0, 3.0, dx_km=1.0, domain_km=8.0, max_hours=6.0)
     assert list(long_strip.fetch_km.values) == [1.0, 2.0, 3.0] and long_strip.fetch_km.attrs["units"] == "km"
