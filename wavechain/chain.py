@@ -211,6 +211,14 @@ def stage_sea_state(chain: Chain, run_dir: Path, show_progress: bool = True) -> 
             f"Tm02 {ds.attrs['tm02']:.2f} s, depth {depth:.1f} m")
 
 
+def _finest_dx(chain: Chain, design: dict) -> float:
+    """The SPH spacing (m, model) of the stage's finest run: ``_sph_dx``, or at the converged
+    quality the design crest of ``design.toml`` over ``[sph] converged_spacings``."""
+    if chain.sph.quality == "converged":
+        return float(design["design"]["crest_model"]) / chain.sph.converged_spacings
+    return _sph_dx(chain)
+
+
 def _sph_dx(chain: Chain) -> float:
     """The SPH particle spacing (m, model): ``[sph] dx`` or the flume case's ``[particles] dx``."""
     if chain.sph.dx > 0:
@@ -351,9 +359,11 @@ def _run_flume(case, signal, out: Path, show_progress: bool, resume: bool = Fals
 
 def stage_sph(chain: Chain, run_dir: Path, show_progress: bool = True, resume: bool = False) -> str:
     """Run the SPH deck flume driven by ``04_signal/signal.nc`` into ``05_sph`` (and, with
-    ``[sph] convergence = 3``, at two coarser spacings into ``05_sph/convergence/dx_<dx>/``,
-    with the GCI table ``05_sph/convergence.csv``). With ``resume`` every flume run continues
-    from its checkpoint, if it has one (a finished one just reads back its records)."""
+    ``[sph] convergence = 3`` or ``quality = "converged"``, at two coarser spacings into
+    ``05_sph/convergence/dx_<dx>/``, with the GCI table ``05_sph/convergence.csv``; at the
+    converged quality the finest spacing is the design crest over ``converged_spacings``).
+    With ``resume`` every flume run continues from its checkpoint, if it has one (a finished
+    one just reads back its records)."""
     sig_dir = Path(run_dir) / FOLDERS["signal"]
     design = load_toml(_need(sig_dir / "design.toml", "sph"))
     signal_path = _need(sig_dir / "signal.nc", "sph").resolve()
@@ -362,11 +372,11 @@ def stage_sph(chain: Chain, run_dir: Path, show_progress: bool = True, resume: b
         signal = s.load()
     study = ""
     (out / "convergence.csv").unlink(missing_ok=True)
-    if chain.sph.convergence:
+    if chain.sph.study:
         from sph.convergence import convergence_table, spacings, write_convergence
 
-        fine = _sph_dx(chain)
-        dxs = spacings(fine, 3, chain.sph.refinement)
+        fine = _finest_dx(chain, design)
+        dxs = spacings(fine, 3, chain.sph.ratio)
         runs = {}
         for dx in reversed(dxs[1:]):
             level = out / "convergence" / f"dx_{dx:.6g}"
@@ -377,7 +387,7 @@ def stage_sph(chain: Chain, run_dir: Path, show_progress: bool = True, resume: b
     else:
         case = _deck_flume(chain, design, signal_path)
     sim, probes, wall = _run_flume(case, signal, out, show_progress, resume)
-    if chain.sph.convergence:
+    if chain.sph.study:
         t_from = max(float(design["signal"].get("t_focus", 0.0)) - float(design["sea_state"]["tp_model"]), 0.0)
         t_end = float(probes["time"].values[-1])
         window = (t_from, t_end) if t_from < t_end else None  # a run ending before the group: all of it
@@ -471,20 +481,28 @@ def estimate_stage(name: str, chain: Chain, run_dir: Path) -> float:
             updates = nodes * case.spectral.nfreq * case.spectral.ndir * case.period.nsteps
             return updates / (HINDCAST_RATE * _thread_factor())
         if name == "sph":
-            return _sph_estimate(chain, run_dir) * (3.0 if chain.sph.convergence else 1.0)
+            if not chain.sph.study:
+                return _sph_estimate(chain, run_dir)
+            r = chain.sph.ratio
+            return _sph_estimate(chain, run_dir) * (1.0 + r**-3 + r**-6)
     except (WavechainError, ValueError, OSError, KeyError):
         pass  # the stage itself will say what is wrong; the estimate falls back
     return SPH_PRIOR_S if name == "sph" else QUICK_STAGE_S
 
 
 def _sph_estimate(chain: Chain, run_dir: Path) -> float:
+    """Expected wall time (s) of the stage's finest flume run."""
     dx = _sph_dx(chain)
     sig_dir = Path(run_dir) / FOLDERS["signal"]
     if not (sig_dir / "design.toml").is_file() or not (sig_dir / "signal.nc").is_file():
-        return SPH_PRIOR_S * (SPH_PRIOR_DX / dx) ** 3 / _thread_factor()
+        crest_factor = (chain.sph.converged_spacings / chain.scale.crest_spacings
+                        if chain.sph.quality == "converged" else 1.0)
+        return SPH_PRIOR_S * (SPH_PRIOR_DX * crest_factor / dx) ** 3 / _thread_factor()
     from sph.build import sound_speed
 
-    case = _deck_flume(chain, load_toml(sig_dir / "design.toml"), (sig_dir / "signal.nc").resolve())
+    design = load_toml(sig_dir / "design.toml")
+    dx = _finest_dx(chain, design)
+    case = _deck_flume(chain, design, (sig_dir / "signal.nc").resolve(), dx)
     with xr.open_dataset(sig_dir / "signal.nc") as signal:
         c0 = sound_speed(case, signal.load())
     fluid = case.tank.length * case.water.depth / dx**2

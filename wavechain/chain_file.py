@@ -198,6 +198,9 @@ class DeckStage:
             positive(f"[deck].{name}", getattr(self, name), "m, prototype")
 
 
+SPH_QUALITIES = ("screening", "converged")
+
+
 @dataclass(frozen=True)
 class SphStage:
     """``[sph]``: ``case`` (flume case TOML giving particles/physics/time numerics; its
@@ -206,7 +209,18 @@ class SphStage:
     ``convergence`` (0 = one run; 3 = also run the flume at ``refinement`` and ``refinement``^2
     times the spacing, same scale and geometry, and give each load with its GCI band:
     ``05_sph/convergence.csv``, the report's load table; costs about 1 + 1/r^3 + 1/r^6 runs),
-    ``refinement`` (spacing ratio r, 2)."""
+    ``refinement`` (spacing ratio r; 0 = chosen: 2, or 1.5 at the converged quality),
+    ``quality``:
+
+    - ``"screening"`` (default): the flume at ``dx``, which with ``[scale] crest_spacings`` = 4
+      puts 4 particle spacings in the design crest: minutes on two cores, a load whose peak
+      is an order of magnitude (a 3e-4 change of the signal moved it by -14..+34 %, BENCHMARKS.md);
+    - ``"converged"``: at the same scale and geometry, the resolution study (as ``convergence``
+      = 3) with ``converged_spacings`` particle spacings in the design crest at the finest
+      level (default 8; levels 8, 5.3 and 3.6 at the chosen r = 1.5), the report's loads from
+      that level with their GCI band. It costs about (converged_spacings / crest spacings)^3
+      (1 + 1/r^3 + 1/r^6) screening runs: 11x at the defaults (BENCHMARKS.md, chain).
+    """
 
     case: str = "cases/chain_deck.toml"
     dx: float = 0.0
@@ -214,15 +228,33 @@ class SphStage:
     snapshot_interval: float = 0.05
     probe_rate: float = 200.0
     convergence: int = 0
-    refinement: float = 2.0
+    refinement: float = 0.0
+    quality: str = "screening"
+    converged_spacings: float = 8.0
 
     def __post_init__(self):
         positive("[sph].dx", self.dx, "m", allow_zero=True)
         if self.convergence not in (0, 3):
             raise ConfigError("[sph].convergence: expected 0 (one run) or 3 (three resolutions), "
                               f"got {self.convergence!r}")
-        if not 1.2 <= self.refinement <= 4.0:
-            raise ConfigError(f"[sph].refinement: expected a spacing ratio between 1.2 and 4, got {self.refinement!r}")
+        if not (self.refinement == 0.0 or 1.2 <= self.refinement <= 4.0):
+            raise ConfigError(f"[sph].refinement: expected 0 (chosen) or a spacing ratio between 1.2 and 4, "
+                              f"got {self.refinement!r}")
+        if self.quality not in SPH_QUALITIES:
+            raise ConfigError(f"[sph].quality: expected one of {list(SPH_QUALITIES)}, got {self.quality!r}")
+        if not (isinstance(self.converged_spacings, (int, float)) and 4.0 <= self.converged_spacings <= 64.0):
+            raise ConfigError(f"[sph].converged_spacings: expected 4 to 64 particle spacings in the design crest, "
+                              f"got {self.converged_spacings!r}")
+
+    @property
+    def study(self) -> bool:
+        """Whether the stage runs the three-resolution study (``convergence`` or the converged quality)."""
+        return self.convergence == 3 or self.quality == "converged"
+
+    @property
+    def ratio(self) -> float:
+        """The study's spacing ratio: ``refinement``, or the chosen 1.5 (converged) / 2 (screening)."""
+        return self.refinement or (1.5 if self.quality == "converged" else 2.0)
         for name in ("t_end", "snapshot_interval"):
             positive(f"[sph].{name}", getattr(self, name), "s", allow_zero=True)
         positive("[sph].probe_rate", self.probe_rate, "Hz")

@@ -311,7 +311,9 @@ def _load_bands(run: Path, lam: float, dx: float) -> list[str]:
     if not path.is_file():
         return ["**Uncertainty.** No resolution study in this run, so the loads above carry no error band: "
                 "`[sph] convergence = 3` (e.g. `wavechain run --set sph.convergence=3`) runs the flume at two "
-                "coarser spacings too and gives each load with Roache's grid convergence index.", ""]
+                "coarser spacings too and gives each load with Roache's grid convergence index; "
+                "`[sph] quality = \"converged\"` does so with 8 particle spacings in the design crest at the "
+                "finest.", ""]
     table = pd.read_csv(path, comment="#")
     rows = []
     for _, r in table[table["metric"] == "peak"].iterrows():

@@ -343,6 +343,32 @@ def test_chain_resolution_study_gives_each_load_its_band(tiny_run, tmp_path):
         load_chain(chain, {"sph.convergence": 2})
 
 
+def test_converged_quality_refines_at_the_screening_scale(tiny_run):
+    """Issue 11 item 6: ``[sph] quality = "converged"`` runs the resolution study with
+    ``converged_spacings`` particle spacings in the design crest at the finest level (ratio 1.5
+    unless given), at the scale that the screening spacing chose in the signal stage."""
+    from wavechain.chain import _finest_dx, estimate_stage
+
+    chain_path, run = tiny_run
+    design = load_toml(run / "04_signal" / "design.toml")
+    crest = float(design["design"]["crest_model"])
+    screening = load_chain(chain_path)
+    converged = load_chain(chain_path, {"sph.quality": "converged"})
+    assert not screening.sph.study and screening.sph.ratio == 2.0
+    assert converged.sph.study and converged.sph.ratio == 1.5
+    assert load_chain(chain_path, {"sph.quality": "converged", "sph.refinement": 2.0}).sph.ratio == 2.0
+    assert _finest_dx(screening, design) == pytest.approx(0.05)
+    assert _finest_dx(converged, design) == pytest.approx(crest / 8.0)
+    # the estimate: the finest run's particle-steps, about dx^-3, times 1 + r^-3 + r^-6 runs
+    ratio = estimate_stage("sph", converged, run) / estimate_stage("sph", screening, run)
+    assert ratio == pytest.approx((0.05 / (crest / 8.0)) ** 3 * (1 + 1.5**-3 + 1.5**-6), rel=0.25)
+    for bad, match in (({"sph.quality": "fine"}, r"\[sph\].quality: expected one of \['screening', 'converged'\]"),
+                       ({"sph.converged_spacings": 2.0}, r"\[sph\].converged_spacings: expected 4 to 64"),
+                       ({"sph.refinement": 1.1}, r"\[sph\].refinement: expected 0 \(chosen\)")):
+        with pytest.raises(ConfigError, match=match):
+            load_chain(chain_path, bad)
+
+
 def test_stage_estimates_come_from_each_stages_work(tiny_run, tmp_path):
     # the chain's ETA adds these: the hindcast's node*bin*step updates, the flume's
     # particle-steps once the signal exists (a dx^-3 prior before), a few seconds otherwise
