@@ -100,7 +100,8 @@ def load_metrics(probes: xr.Dataset, plateau: tuple[float, float] | None = None,
 
 def convergence_table(runs: list[xr.Dataset], dxs: list[float], plateau=None, average: float = 0.0) -> pd.DataFrame:
     """One row per series and metric: the values on the three finest spacings, the observed
-    order, the extrapolated value, the GCI (% of the finest value) and the flag."""
+    order, the extrapolated value, the GCI (% of the finest value), the flag and, for the
+    peaks, the running mean they are taken of (``average_s``, s; 0 = raw samples)."""
     if len(runs) != len(dxs) or len(runs) < 3:
         raise ConfigError("convergence: expected one probe set per spacing, at least three")
     ratio = dxs[1] / dxs[0]
@@ -113,7 +114,8 @@ def convergence_table(runs: list[xr.Dataset], dxs: list[float], plateau=None, av
         units = f"{units} s" if key[1] == "impulse" else units
         rows.append({"series": key[0], "metric": key[1], "units": units, "dx_fine": dxs[0], "dx_medium": dxs[1],
                      "dx_coarse": dxs[2], "fine": f1, "medium": f2, "coarse": f3, "order": g["order"],
-                     "extrapolated": g["extrapolated"], "gci_percent": 100.0 * g["gci"], "flag": g["flag"]})
+                     "extrapolated": g["extrapolated"], "gci_percent": 100.0 * g["gci"], "flag": g["flag"],
+                     "average_s": average if key[1] == "peak" else 0.0})
     return pd.DataFrame(rows)
 
 

@@ -391,11 +391,13 @@ def stage_sph(chain: Chain, run_dir: Path, show_progress: bool = True, resume: b
         t_from = max(float(design["signal"].get("t_focus", 0.0)) - float(design["sea_state"]["tp_model"]), 0.0)
         t_end = float(probes["time"].values[-1])
         window = (t_from, t_end) if t_from < t_end else None  # a run ending before the group: all of it
-        table = convergence_table([probes, *(runs[dx] for dx in dxs[1:])], dxs, plateau=window)
+        average = chain.sph.peak_average * float(design["sea_state"]["tp_model"])
+        table = convergence_table([probes, *(runs[dx] for dx in dxs[1:])], dxs, plateau=window, average=average)
         write_convergence(table, out)
         peaks = table[table["metric"] == "peak"]
         worst = peaks.loc[peaks["gci_percent"].idxmax()] if peaks["gci_percent"].notna().any() else None
-        study = ("" if worst is None else f"; GCI of the peaks up to {worst['gci_percent']:.0f} % ({worst['series']})")
+        study = ("" if worst is None else f"; GCI of the peaks (of the {average * 1000:.3g} ms mean) up to "
+                 f"{worst['gci_percent']:.0f} % ({worst['series']})")
     p = max((float(np.nanmax(probes[v].values)) for v in probes.data_vars
              if v.startswith("p_") and np.isfinite(probes[v].values).any()), default=float("nan"))
     fx, fz = (float(np.nanmax(probes[v].values)) for v in ("fx_deck", "fz_deck"))

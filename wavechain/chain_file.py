@@ -220,6 +220,14 @@ class SphStage:
       level (default 8; levels 8, 5.3 and 3.6 at the chosen r = 1.5), the report's loads from
       that level with their GCI band. It costs about (converged_spacings / crest spacings)^3
       (1 + 1/r^3 + 1/r^6) screening runs: 11x at the defaults (BENCHMARKS.md, chain).
+
+    ``peak_average`` (model peak periods; 0 = raw samples): the study's and the report's peaks
+    are those of the running mean over this window, 0.02 Tp by default. A weakly compressible
+    flume's force record carries acoustic noise from sample to sample (the sample chain's deck
+    uplift reads 548, 535, 147, 88 and 0 N/m in five successive 5 ms samples at its peak); a
+    window of 0.02 Tp (26 ms at the sample chain's 1:44) is about half the slam itself (45-55
+    ms above half its peak), so it removes the noise and keeps the slam. The raw maxima stay
+    in the stage's summary line.
     """
 
     case: str = "cases/chain_deck.toml"
@@ -231,6 +239,7 @@ class SphStage:
     refinement: float = 0.0
     quality: str = "screening"
     converged_spacings: float = 8.0
+    peak_average: float = 0.02
 
     def __post_init__(self):
         positive("[sph].dx", self.dx, "m", allow_zero=True)
@@ -242,6 +251,9 @@ class SphStage:
                               f"got {self.refinement!r}")
         if self.quality not in SPH_QUALITIES:
             raise ConfigError(f"[sph].quality: expected one of {list(SPH_QUALITIES)}, got {self.quality!r}")
+        if not (isinstance(self.peak_average, (int, float)) and 0.0 <= self.peak_average <= 0.2):
+            raise ConfigError(f"[sph].peak_average: expected 0 (raw samples) to 0.2 model peak periods, "
+                              f"got {self.peak_average!r}")
         if not (isinstance(self.converged_spacings, (int, float)) and 4.0 <= self.converged_spacings <= 64.0):
             raise ConfigError(f"[sph].converged_spacings: expected 4 to 64 particle spacings in the design crest, "
                               f"got {self.converged_spacings!r}")

@@ -328,10 +328,14 @@ def _load_bands(run: Path, lam: float, dx: float) -> list[str]:
                      "flag": r["flag"] if isinstance(r["flag"], str) else ""})
     write_text(f"# peak loads with their resolution band, from {path} (prototype = Froude, lambda = {lam:.6g})\n"
                + pd.DataFrame(rows).to_csv(index=False, float_format="%.6g"), run / "report" / "load_bands.csv")
+    peaks = table[table["metric"] == "peak"]
+    average = float(peaks["average_s"].iloc[0]) if "average_s" in peaks and len(peaks) else 0.0
+    of = (f"the largest {average * 1000:.3g} ms (model) running mean over the whole run, not the raw largest sample"
+          if average > 0 else "the largest raw sample over the whole run")
     return [f"**Uncertainty** (source: `05_sph/convergence.csv`; table `report/load_bands.csv`). Each peak is the "
             f"value at the finest spacing, dx = {dx:g} m, with Roache's grid convergence index from the spacings "
             f"{table['dx_fine'].iloc[0]:g}, {table['dx_medium'].iloc[0]:g} and {table['dx_coarse'].iloc[0]:g} m "
-            "(same scale and geometry; peaks over the whole run): the band is +- GCI x peak.", "",
+            f"(same scale and geometry). A peak here is {of} (`[sph] peak_average`): the band is +- GCI x peak.", "",
             markdown_table(pd.DataFrame(rows)), ""]
 
 

@@ -332,11 +332,16 @@ def test_chain_resolution_study_gives_each_load_its_band(tiny_run, tmp_path):
     table = pd.read_csv(out / "05_sph" / "convergence.csv", comment="#")
     assert table["dx_fine"].iloc[0] == pytest.approx(0.05) and table["dx_coarse"].iloc[0] == pytest.approx(0.1125)
     assert {"fx_deck", "fz_deck"} <= set(table["series"])
+    # the peaks are of the running mean over [sph] peak_average (0.02) model peak periods
+    tp_model = load_toml(out / "04_signal" / "design.toml")["sea_state"]["tp_model"]
+    peaks = table[table["metric"] == "peak"]
+    assert np.allclose(peaks["average_s"], 0.02 * tp_model) and (table[table["metric"] != "peak"]["average_s"] == 0).all()
     boxes = [load_toml(p)["boxes"][0] for p in [out / "05_sph" / "case.toml",
                                                 *sorted((out / "05_sph" / "convergence").glob("*/case.toml"))]]
     assert len(boxes) == 3 and all(b == boxes[0] for b in boxes)  # one geometry at every spacing
     text = (out / "report" / "report.md").read_text()
     assert "**Uncertainty** (source: `05_sph/convergence.csv`" in text and "dx = 0.05 m" in text
+    assert f"the largest {0.02 * tp_model * 1000:.3g} ms (model) running mean" in text
     bands = pd.read_csv(out / "report" / "load_bands.csv", comment="#")
     assert set(bands["series"]) >= {"fx_deck", "fz_deck"} and "gci_percent" in bands
     with pytest.raises(ConfigError, match="convergence"):
@@ -364,7 +369,8 @@ def test_converged_quality_refines_at_the_screening_scale(tiny_run):
     assert ratio == pytest.approx((0.05 / (crest / 8.0)) ** 3 * (1 + 1.5**-3 + 1.5**-6), rel=0.25)
     for bad, match in (({"sph.quality": "fine"}, r"\[sph\].quality: expected one of \['screening', 'converged'\]"),
                        ({"sph.converged_spacings": 2.0}, r"\[sph\].converged_spacings: expected 4 to 64"),
-                       ({"sph.refinement": 1.1}, r"\[sph\].refinement: expected 0 \(chosen\)")):
+                       ({"sph.refinement": 1.1}, r"\[sph\].refinement: expected 0 \(chosen\)"),
+                       ({"sph.peak_average": -0.1}, r"\[sph\].peak_average: expected 0 \(raw samples\) to 0.2")):
         with pytest.raises(ConfigError, match=match):
             load_chain(chain_path, bad)
 
