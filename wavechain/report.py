@@ -28,6 +28,7 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
+from flume.analysis.impact import moving_average
 from flume.scaling import to_model, to_prototype
 from wavebase.config import load_toml
 from wavebase.errors import ConfigError
@@ -55,9 +56,11 @@ def _open(path: Path) -> xr.Dataset:
         return ds.load()
 
 
-def peak_loads(probes: xr.Dataset, lam: float, t_from: float = 0.0) -> pd.DataFrame:
+def peak_loads(probes: xr.Dataset, lam: float, t_from: float = 0.0, average: float = 0.0) -> pd.DataFrame:
     """Peaks of each pressure and force series after ``t_from`` (s, model), at model and
-    prototype scale.
+    prototype scale; with ``average`` (s, model) also the largest running mean over that window
+    (``mean_max_model``, ``mean_max_prototype``), the peak a resolution study converges on
+    (``[sph] peak_average``, docs/sph_loads.md).
 
     Rows: one per probe series ``p_*`` (Pa) and ``fx_*``, ``fz_*`` (N/m per metre width).
     Columns: ``series``, ``units``, ``wet_fraction`` (share of the samples after ``t_from`` at
@@ -83,7 +86,9 @@ def peak_loads(probes: xr.Dataset, lam: float, t_from: float = 0.0) -> pd.DataFr
             rows.append({"series": name, "units": "Pa" if kind == "p" else "N/m", "wet_fraction": 0.0,
                          **{k: float("nan") for k in ("max_model", "t_max_model", "min_model", "t_min_model",
                                                       "rest_model", "max_prototype", "min_prototype",
-                                                      "rest_prototype", "t_max_prototype")}})
+                                                      "rest_prototype", "t_max_prototype")},
+                         **({"mean_max_model": float("nan"), "mean_max_prototype": float("nan")} if average > 0
+                            else {})})
             continue
         i, j = int(np.nanargmax(v)), int(np.nanargmin(v))
         at_rest = probes[name].values[rest]
@@ -94,6 +99,10 @@ def peak_loads(probes: xr.Dataset, lam: float, t_from: float = 0.0) -> pd.DataFr
                      "min_model": float(v[j]), "t_min_model": float(t[j]), "rest_model": r,
                      "max_prototype": to_prototype(v[i], q, lam), "min_prototype": to_prototype(v[j], q, lam),
                      "rest_prototype": to_prototype(r, q, lam), "t_max_prototype": to_prototype(t[i], "time", lam)})
+        if average > 0:
+            m = np.where(after, moving_average(t, probes[name].values, average), np.nan)
+            top = float(np.nanmax(m)) if np.isfinite(m).any() else float("nan")
+            rows[-1].update(mean_max_model=top, mean_max_prototype=to_prototype(top, q, lam))
     return pd.DataFrame(rows)
 
 
@@ -424,7 +433,11 @@ def write_report(run_dir) -> Path:
             md += [f"The run ends at t = {float(probes['time'].values[-1]):.3f} s, before the group arrives "
                    f"(focus at t = {float(design['signal']['t_focus']):.3f} s): peaks over the whole run.", ""]
             t_from = 0.0
-        peaks = peak_loads(probes, lam, t_from)
+        from wavechain.chain_file import SphStage
+
+        tp_model = float(design["sea_state"]["tp_model"])
+        peak_average = float(chain.get("sph", {}).get("peak_average", SphStage.peak_average)) * tp_model
+        peaks = peak_loads(probes, lam, t_from, peak_average)
         write_text(f"# peak loads from {probes_path}; model and prototype (Froude, lambda = {lam:.6g})\n"
                    + peaks.to_csv(index=False, float_format="%.6g"), out / "peaks.csv")
         if "fx_deck" in probes and "fz_deck" in probes:  # largest |F| after t_from: the impact
@@ -440,7 +453,11 @@ def write_report(run_dir) -> Path:
                f"c0 = {float(probes.attrs.get('c0', float('nan'))):.2f} m/s.", "",
                f"Peaks from t = {t_from:.3f} s (model; one peak period before the focus); source: "
                "`05_sph/probes.nc`; table `report/peaks.csv`). Prototype: pressure x lambda, force per metre "
-               f"width x lambda^2, time x sqrt(lambda) (lambda = {lam:.4g}):", "", markdown_table(peaks), ""]
+               f"width x lambda^2, time x sqrt(lambda) (lambda = {lam:.4g}). `max` is the largest raw sample, "
+               + (f"`mean_max` the largest {peak_average * 1000:.3g} ms (model) running mean (`[sph] peak_average`): "
+                  "a raw maximum carries the flume's acoustic noise, the mean is what a resolution study converges "
+                  "on (docs/sph_loads.md)" if peak_average > 0 else "`[sph] peak_average` = 0: raw samples only")
+               + ":", "", markdown_table(peaks), ""]
         snap = _fig_snapshot(run, out, t_imp, float(sph_case["time"].get("snapshot_interval", 0.0)))
         if snap is not None:
             md += [f"![snapshot]({snap[0]})  (data: `report/{snap[1]}`)", ""]
@@ -459,9 +476,12 @@ def write_report(run_dir) -> Path:
                + ("That is coarse (fewer than 6 spacings in the crest or 2 under the soffit): read the loads as an "
                   "order of magnitude and compare each peak with its `rest_model` level (the reading with no "
                   "waves). " if coarse else "")
-               + "To resolve the wave better raise `[scale] crest_spacings` (e.g. `wavechain run --set "
-               "scale.crest_spacings=6`): the scale follows the resolution, and the run cost grows as "
-               "crest_spacings^3 (refining `[sph] dx` alone, with lambda chosen from it, changes nothing).", ""]
+               + "For converged loads at this scale, `[sph] quality = \"converged\"` runs three spacings with "
+               "`[sph] converged_spacings` (8) in the crest at the finest and gives each load its GCI band "
+               "(about 11 times this run's cost; BENCHMARKS.md). Raising `[scale] crest_spacings` (e.g. "
+               "`wavechain run --set scale.crest_spacings=6`) resolves the wave better in one run: the scale "
+               "follows the resolution, and the run cost grows as crest_spacings^3 (refining `[sph] dx` alone, "
+               "with lambda chosen from it, changes nothing).", ""]
     else:
         md += ["No SPH run in this folder (`05_sph/probes.nc` missing).", ""]
     path = write_text("\n".join(md) + "\n", out / "report.md")

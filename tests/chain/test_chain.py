@@ -105,7 +105,11 @@ def test_end_to_end_writes_every_stage_and_the_report(tiny_run, capsys):
         f = lam if row["series"].startswith("p_") else lam**2
         assert row["max_prototype"] == pytest.approx(row["max_model"] * f, rel=1e-5)
         assert row["max_model"] == pytest.approx(float(probes[row["series"]].max()), rel=1e-5)
+        # the largest [sph] peak_average running mean: below the raw maximum, at the same scale
+        assert row["mean_max_model"] <= row["max_model"] + 1e-9
+        assert row["mean_max_prototype"] == pytest.approx(row["mean_max_model"] * f, rel=1e-5)
     probes.close()
+    assert "`mean_max` the largest" in text
 
 
 def test_resolved_chain_file_records_everything_and_reloads(tiny_run):
