@@ -257,6 +257,9 @@ class SphStage:
         if not (isinstance(self.converged_spacings, (int, float)) and 4.0 <= self.converged_spacings <= 64.0):
             raise ConfigError(f"[sph].converged_spacings: expected 4 to 64 particle spacings in the design crest, "
                               f"got {self.converged_spacings!r}")
+        for name in ("t_end", "snapshot_interval"):
+            positive(f"[sph].{name}", getattr(self, name), "s", allow_zero=True)
+        positive("[sph].probe_rate", self.probe_rate, "Hz")
 
     @property
     def study(self) -> bool:
@@ -267,9 +270,6 @@ class SphStage:
     def ratio(self) -> float:
         """The study's spacing ratio: ``refinement``, or the chosen 1.5 (converged) / 2 (screening)."""
         return self.refinement or (1.5 if self.quality == "converged" else 2.0)
-        for name in ("t_end", "snapshot_interval"):
-            positive(f"[sph].{name}", getattr(self, name), "s", allow_zero=True)
-        positive("[sph].probe_rate", self.probe_rate, "Hz")
 
 
 @dataclass(frozen=True)

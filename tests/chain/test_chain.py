@@ -339,7 +339,8 @@ def test_chain_resolution_study_gives_each_load_its_band(tiny_run, tmp_path):
     # the peaks are of the running mean over [sph] peak_average (0.02) model peak periods
     tp_model = load_toml(out / "04_signal" / "design.toml")["sea_state"]["tp_model"]
     peaks = table[table["metric"] == "peak"]
-    assert np.allclose(peaks["average_s"], 0.02 * tp_model) and (table[table["metric"] != "peak"]["average_s"] == 0).all()
+    assert np.allclose(peaks["average_s"], 0.02 * tp_model)
+    assert (table[table["metric"] != "peak"]["average_s"] == 0).all()
     boxes = [load_toml(p)["boxes"][0] for p in [out / "05_sph" / "case.toml",
                                                 *sorted((out / "05_sph" / "convergence").glob("*/case.toml"))]]
     assert len(boxes) == 3 and all(b == boxes[0] for b in boxes)  # one geometry at every spacing
@@ -374,7 +375,9 @@ def test_converged_quality_refines_at_the_screening_scale(tiny_run):
     for bad, match in (({"sph.quality": "fine"}, r"\[sph\].quality: expected one of \['screening', 'converged'\]"),
                        ({"sph.converged_spacings": 2.0}, r"\[sph\].converged_spacings: expected 4 to 64"),
                        ({"sph.refinement": 1.1}, r"\[sph\].refinement: expected 0 \(chosen\)"),
-                       ({"sph.peak_average": -0.1}, r"\[sph\].peak_average: expected 0 \(raw samples\) to 0.2")):
+                       ({"sph.peak_average": -0.1}, r"\[sph\].peak_average: expected 0 \(raw samples\) to 0.2"),
+                       ({"sph.probe_rate": 0.0}, r"\[sph\].probe_rate"),
+                       ({"sph.t_end": -1.0}, r"\[sph\].t_end")):
         with pytest.raises(ConfigError, match=match):
             load_chain(chain_path, bad)
 
