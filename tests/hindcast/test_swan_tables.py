@@ -21,8 +21,9 @@ Two bounds per table:
   0.5 % (``GUARD``). A 10 % change of a whitecapping constant, of lambda or of Cnl4 moves
   some value of every package by more (``test_a_ten_percent_change_is_caught_in_every_package``),
   so this fails on such a change, where the 10 % bound against SWAN does not. A 1e-12
-  change of U10 moves these values by 4.7e-4 at most (ST6 half plane, U10), 1e-11 in most
-  tables.
+  change of U10 moves these values by 5.3e-6 at most (ST6, 20 m), 1e-11 in most tables
+  (the ST6 half planes moved by 4.7e-4 until the DIA wrapped a sector as SWAN does, now by
+  8e-8).
 
 A change meant to move these numbers reruns ``PYTHONPATH=tests python tests/hindcast/test_swan_tables.py``,
 records the new values and says why in its commit.
