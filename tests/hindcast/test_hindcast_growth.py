@@ -158,6 +158,14 @@ def _growth_module():
     return load_script("benchmarks/hindcast_growth_curves.py")
 
 
+def test_an_unsettled_swan_row_is_compared_with_our_range():
+    """The benchmark's rule for a row where SWAN had not settled and ours swings: SWAN's value
+    against the range of ours (0 inside it, else the relative distance to the nearer end)."""
+    off = _growth_module()._off_envelope(np.array([1.0, 2.0, 3.0]), np.array([1.1, 1.5, 2.0]),
+                                         np.array([1.2, 2.5, 2.5]))
+    np.testing.assert_allclose(off, [0.1, 0.0, 2.5 / 3.0 - 1.0])
+
+
 @pytest.mark.slow
 @needs_tables
 @pytest.mark.parametrize("name", [
