@@ -117,6 +117,8 @@ def main(argv=None) -> None:
     ap.add_argument("--face", type=float, default=0.0, help="sensing-face diameter of the wall sensors (m; 0 = point)")
     ap.add_argument("--air", action="store_true", help="with air as a second phase ([phases.air] at its defaults: "
                     "the tank closed by a lid at its 0.7 m walls and filled with air)")
+    ap.add_argument("--probe-rate", type=float, default=0.0, metavar="HZ",
+                    help="probe sampling rate (Hz; 0 = the case's 1 kHz; the records are sampled at 20 kHz)")
     ap.add_argument("--threads", type=int, default=2, help="numba threads (count)")
     args = ap.parse_args(argv)
     if args.analyse:
@@ -138,6 +140,8 @@ def main(argv=None) -> None:
         case = dataclasses.replace(case, physics=dataclasses.replace(case.physics, **overrides))
         if args.air:
             case = dataclasses.replace(case, phases=Phases(air=Air()))
+        if args.probe_rate > 0:
+            case = dataclasses.replace(case, time=dataclasses.replace(case.time, probe_rate=args.probe_rate))
         t0 = time.perf_counter()
         probes = SPHRun(case, out_dir=args.out).run(show_progress=args.out is not None)
         wall = time.perf_counter() - t0
