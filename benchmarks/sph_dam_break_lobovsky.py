@@ -121,6 +121,8 @@ def main(argv=None) -> None:
                     help="probe sampling rate (Hz; 0 = the case's 1 kHz; the records are sampled at 20 kHz)")
     ap.add_argument("--threads", type=int, default=2, help="numba threads (count)")
     args = ap.parse_args(argv)
+    if args.probe_rate < 0:
+        ap.error(f"--probe-rate: expected a rate >= 0 Hz (0 = the case's), got {args.probe_rate}")
     if args.analyse:
         probes = xr.open_dataset(Path(args.analyse) / "probes.nc").load()
         wall = float("nan")

@@ -33,6 +33,7 @@ from flume.scaling import to_model, to_prototype
 from wavebase.config import load_toml
 from wavebase.errors import ConfigError
 from wavebase.files import atomic_path, write_netcdf, write_text
+from wavechain.chain_file import SphStage
 
 __all__ = ["write_report", "peak_loads", "markdown_table"]
 
@@ -321,8 +322,8 @@ def _load_bands(run: Path, lam: float, dx: float) -> list[str]:
         return ["**Uncertainty.** No resolution study in this run, so the loads above carry no error band: "
                 "`[sph] convergence = 3` (e.g. `wavechain run --set sph.convergence=3`) runs the flume at two "
                 "coarser spacings too and gives each load with Roache's grid convergence index; "
-                "`[sph] quality = \"converged\"` does so with 8 particle spacings in the design crest at the "
-                "finest.", ""]
+                f"`[sph] quality = \"converged\"` does so with {SphStage.converged_spacings:g} particle spacings "
+                "in the design crest at the finest.", ""]
     table = pd.read_csv(path, comment="#")
     rows = []
     for _, r in table[table["metric"] == "peak"].iterrows():
@@ -433,8 +434,6 @@ def write_report(run_dir) -> Path:
             md += [f"The run ends at t = {float(probes['time'].values[-1]):.3f} s, before the group arrives "
                    f"(focus at t = {float(design['signal']['t_focus']):.3f} s): peaks over the whole run.", ""]
             t_from = 0.0
-        from wavechain.chain_file import SphStage
-
         tp_model = float(design["sea_state"]["tp_model"])
         peak_average = float(chain.get("sph", {}).get("peak_average", SphStage.peak_average)) * tp_model
         peaks = peak_loads(probes, lam, t_from, peak_average)
@@ -477,7 +476,8 @@ def write_report(run_dir) -> Path:
                   "order of magnitude and compare each peak with its `rest_model` level (the reading with no "
                   "waves). " if coarse else "")
                + "For converged loads at this scale, `[sph] quality = \"converged\"` runs three spacings with "
-               "`[sph] converged_spacings` (8) in the crest at the finest and gives each load its GCI band "
+               f"`[sph] converged_spacings` ({SphStage.converged_spacings:g}) in the crest at the finest and gives "
+               "each load its GCI band "
                "(about 11 times this run's cost; BENCHMARKS.md). Raising `[scale] crest_spacings` (e.g. "
                "`wavechain run --set scale.crest_spacings=6`) resolves the wave better in one run: the scale "
                "follows the resolution, and the run cost grows as crest_spacings^3 (refining `[sph] dx` alone, "
