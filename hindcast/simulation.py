@@ -161,11 +161,13 @@ class Simulation:
         refract = m.refraction and bool(np.any(m.refraction_active))
         limit = m.physics is not None and hasattr(m.physics, "limit_step")
         state = None
+        cap = None
         if m.physics is not None:
             state = m.source_state(self.elapsed, self.start)
             breaking = getattr(m.physics, "breaking", None)
             if breaking is not None and hasattr(breaking, "cap_energy"):
-                breaking.cap_energy(e, state)  # SWAN SINTGRL: the spectrum itself, before the sources
+                cap = breaking.cap_energy
+                cap(e, state, m.grid.depth.ravel())  # SWAN SINTGRL: the spectrum itself, before the sources
         reference = self._old
         if refract and not coupled:
             if limit:
@@ -196,6 +198,8 @@ class Simulation:
             # SWAN's limiter acts on the change over the step; no clipping at 0 needed after
             # it: the limited change lies between 0 - E_old and dE
             m.physics.limit_step(e, reference, state)
+        if cap is not None:
+            cap(e, state, m.grid.depth.ravel())  # and the state the step leaves (WWM-III), so that no output exceeds it
         if self.nan_check:
             self._check_finite(dt if advance else 0.0)
         if advance:

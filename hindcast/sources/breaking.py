@@ -40,9 +40,26 @@ So the source is ``-W E^n`` and the diagonal ``-W + dS/dE``. The Picard form (di
 Q_b held fixed; used here before 2026-12-18) has the same fixed point, but at a 10-minute step
 it alternated between two states from step to step at the breaking nodes of the sample storm
 (Hs 0.38 and 0.52 m at 0.83 m depth), because the dissipation rate W falls as E grows past
-saturation. SWAN also caps E_tot at H_max^2 / 4 by rescaling the spectrum (SINTGRL); that
-changes the state, so it is a separate call for the time stepper,
-:meth:`BattjesJanssen1978.cap_energy`. :meth:`BattjesJanssen1978.fraction` gives Q_b.
+saturation.
+
+The energy cap. No dissipation rate that stays finite can hold the waves to the depth right
+at a shoreline: with E_tot = F / c_g and c_g -> 0, any finite rate W leaves a finite flux F
+there, so E_tot grows as d -> 0 (on the 1:50 beach above, H_s passed 0.73 d from 1.4 m
+depth in). Spectral models therefore cap the energy itself, by rescaling the spectrum at a
+node to ``E_tot = (c H_max / 4)^2``, that is ``H_s <= c H_max``:
+
+- SWAN 41.51 (swancom1 SINTGRL): ``EMAX = 0.25 (gamma d)^2``, c = 2, applied before the
+  sources;
+- WWM-III (Roland 2009; its BREAK_LIMIT, SWAN's breaking on unstructured grids):
+  ``EMAX = H_max^2 / 16``, c = 1, on the state after the step;
+- WAVEWATCH III's Miche-type limiter (switch MLIM): ``H_s <= 1.6 tanh(k d) / k``.
+
+``hs_max_ratio`` is c. The default is 1, H_s <= gamma d = 0.73 d: the breaker index read
+as a bound on H_s, the depth-limited sea that coastal design takes; c = 2 is SWAN's, whose
+cap lets H_s reach 1.46 d. The cap is applied before the sources, as SWAN does, and again to the state at
+the end of each step, as WWM-III does, so that no output exceeds it. It changes the state,
+so it is a separate call for the time stepper, :meth:`BattjesJanssen1978.cap_energy`.
+:meth:`BattjesJanssen1978.fraction` gives Q_b.
 """
 
 from __future__ import annotations
@@ -102,12 +119,12 @@ def _breaking_kernel(energy, sigma, dsigma, dtheta, k, depth, alpha, gamma, tail
 
 
 @numba.njit(parallel=True, cache=True)
-def _qb_kernel(energy, sigma, dsigma, dtheta, k, depth, gamma, tail_power, cap, qb, capped):
+def _qb_kernel(energy, sigma, dsigma, dtheta, k, depth, gamma, hs_max_ratio, tail_power, cap, qb, capped):
     nnode = energy.shape[0]
     for n in numba.prange(nnode):
         m0, m1, m_1, e_rk = node_moments(energy[n], sigma, dsigma, dtheta, k[n], tail_power)
         hmax = gamma * depth[n]
-        emax = 0.25 * hmax * hmax
+        emax = (0.25 * hs_max_ratio * hmax) ** 2  # H_s = 4 sqrt(E_tot) <= hs_max_ratio H_max
         capped[n] = False
         if cap and m0 > emax:
             factor = emax / m0
@@ -130,22 +147,29 @@ class BattjesJanssen1978(SourceTermBase):
     gamma : float
         Breaker index gamma = H_max / d (-), default 0.73 (Battjes & Stive 1985 mean).
         Config key ``gamma``.
+    hs_max_ratio : float
+        The energy cap (module docstring): the largest H_s a node may hold, as a multiple of
+        H_max (-). Default 1.0, H_s <= gamma d (WWM-III); 2.0 is SWAN 41.51's
+        E_tot <= H_max^2 / 4. Config key ``hs_max_ratio``.
     tail_power : float
         Power p of the diagnostic E ~ sigma^-p tail in the integrals, default 4.
 
     Raises
     ------
     ConfigError
-        For a negative ``alpha``, a non-positive ``gamma`` or ``tail_power <= 2``.
+        For a negative ``alpha``, a non-positive ``gamma`` or ``hs_max_ratio``, or
+        ``tail_power <= 2``.
     """
 
     alpha: float = 1.0
     gamma: float = 0.73
+    hs_max_ratio: float = 1.0
     tail_power: float = TAIL_POWER
 
     def __post_init__(self):
         self._require("alpha", self.alpha >= 0.0, "a dissipation coefficient >= 0")
         self._require("gamma", self.gamma > 0.0, "a positive breaker index H_max/d")
+        self._require("hs_max_ratio", self.hs_max_ratio > 0.0, "a positive ratio H_s,max / H_max (SWAN's is 2)")
         self._require("tail_power", self.tail_power > 2.0, "a tail power > 2")
 
     def fraction(self, energy: np.ndarray, state: SourceState) -> np.ndarray:
@@ -159,17 +183,26 @@ class BattjesJanssen1978(SourceTermBase):
         capped = np.empty(energy.shape[0], dtype=np.bool_)
         _qb_kernel(
             energy, state.sigma, state.dsigma, float(state.dtheta), state.k, state.depth, float(self.gamma),
-            float(self.tail_power), cap, qb, capped,
+            float(self.hs_max_ratio), float(self.tail_power), cap, qb, capped,
         )
         return qb, capped
 
-    def cap_energy(self, energy: np.ndarray, state: SourceState) -> np.ndarray:
-        """SWAN's cap (SINTGRL): scale a node's spectrum down to E_tot = H_max^2 / 4 where larger.
+    def cap_energy(self, energy: np.ndarray, state: SourceState, depth: np.ndarray | None = None) -> np.ndarray:
+        """The energy cap: scale a node's spectrum down to H_s = hs_max_ratio H_max where larger.
 
-        Modifies ``energy`` in place; returns a bool[nnode] mask of the nodes capped. SWAN
-        applies it before the sources whenever breaking is on.
+        ``depth`` (m, float64[nnode]) is the depth H_max = gamma d is taken from, default
+        ``state.depth`` (floored at SWAN's DEPMIN, 0.05 m); the time stepper passes the depth
+        of the grid, so that the cap holds against the depth written with the output also
+        where it is below DEPMIN (0 at a node that is not wet). Modifies ``energy`` in place;
+        returns a bool[nnode] mask of the nodes capped. The time stepper applies it before
+        the sources (SWAN) and after the step (WWM-III).
         """
-        return self._qb(energy, state, True)[1]
+        if depth is None:
+            return self._qb(energy, state, True)[1]
+        depth = np.ascontiguousarray(depth, dtype=np.float64)
+        if depth.shape != state.depth.shape:
+            raise ValueError(f"cap_energy: depth has shape {depth.shape}, expected {state.depth.shape}")
+        return self._qb(energy, state._replace(depth=np.maximum(depth, 0.0)), True)[1]
 
     def accumulate(self, energy: np.ndarray, state: SourceState, source: np.ndarray, diagonal: np.ndarray) -> None:
         """Add the breaking source and diagonal into ``source`` and ``diagonal`` in place."""

@@ -12,7 +12,9 @@ The bounds: from the shelf edge (40 m) to 5 m depth, linear shoaling of the 10 s
 K_s < 1 (its minimum, 0.91, lies near kd = 1.2), refraction toward the normal of a straight
 coast spreads the rays, and the wind adds little over the last 10 km; so no node may exceed
 the shelf-edge Hs by more than 10 %. Depth-limited: Hs may not exceed the breaker index
-gamma d of Battjes & Janssen (1978) by more than 5 % anywhere (issue 16, Done means).
+gamma d of Battjes & Janssen (1978) by more than 5 % anywhere (issue 16, Done means); the
+energy cap of the breaking term now holds it to gamma d at every node, so the band test is
+the first bound, well seaward of where the cap binds.
 """
 
 import numpy as np
@@ -73,8 +75,9 @@ def test_a_1_in_50_beach_is_depth_limited_and_decays_to_the_shore():
     wet = depth > 0
     # from the break point to the waterline the waves only lose height
     assert np.all(np.diff(hs[surf & wet]) < 0)
-    # at 1 m and deeper, Hs stays within 5 % of gamma d (0.761 d at 1 m; 0.755 at dx 5 m);
-    # shallower, Battjes & Janssen's Hs/d rises toward the waterline (0.80 at 0.8 m, 0.85 at
-    # 0.6 m, the same at dx 5 m), as in SWAN: their bore dissipation scales with d^2
-    deep = depth >= 1.0
-    assert np.all(hs[deep] <= 1.05 * GAMMA * depth[deep]), np.round(hs[deep] / depth[deep], 3)
+    # every wet node holds Hs <= gamma d: Battjes & Janssen alone stays within 5 % of it at
+    # 1 m and deeper (0.761 d at 1 m) and passes it shallower (0.85 d at 0.6 m: its bore
+    # dissipation scales with d^2), where the energy cap (hs_max_ratio = 1) takes over
+    assert np.all(hs[wet] <= GAMMA * depth[wet] * (1.0 + 1e-9)), np.round(hs[wet] / depth[wet], 3)
+    inner = wet & (depth < 0.9)
+    np.testing.assert_allclose(hs[inner], GAMMA * depth[inner], rtol=1e-4)  # Hs of the output within 3e-5 of the cap's

@@ -140,6 +140,8 @@ def test_physics_term_tables_set_each_constant_of_the_term():
     ({"breaking": {"kind": "battjes_janssen", "gamma": 0.6}, "breaking_gamma": 0.73},
      r"\[physics\] breaking_gamma = 0.73 and \[physics.breaking\] gamma = 0.6 disagree"),
     ({"friction": {"kind": "none", "cb": 0.067}}, r"kind = 'none' takes no constants"),
+    ({"breaking": {"kind": "battjes_janssen", "hs_max_ratio": -2.0}},
+     r"\[physics.breaking\] BattjesJanssen1978.hs_max_ratio: expected a positive ratio"),
     ({"wind": "st6", "whitecapping": "komen"}, "wind = 'st6' and whitecapping = 'st6' go together"),
     ({"wind": "st6", "whitecapping": "st6"}, "needs a swell dissipation: set swell = 'ardhuin'"),
     ({"swell": {"kind": "ardhuin", "cdsv": -1.0}}, r"\[physics.swell\] Ardhuin2010Swell.cdsv"),
@@ -176,6 +178,9 @@ def test_overrides_and_durations():
     terms = build(apply_overrides(sample_data(), {"physics.whitecapping.cds": 3e-5, "physics.limiter.fraction": 0.2,
                                                   "physics.quadruplets.lambda": 0.24})).physics.source_terms()
     assert terms.whitecapping.cds == 3e-5 and terms.limiter.fraction == 0.2 and terms.quadruplets.lambda_ == 0.24
+    # SWAN's own energy cap (H_s <= 2 gamma d) instead of the default gamma d
+    swan_cap = build(apply_overrides(sample_data(), {"physics.breaking.hs_max_ratio": 2.0})).physics.source_terms()
+    assert swan_cap.breaking.hs_max_ratio == 2.0 and terms.breaking.hs_max_ratio == 1.0
     with pytest.raises(ConfigError, match=r"\[physics.whitecapping\]: unknown constant\(s\) cdz"):
         build(apply_overrides(sample_data(), {"physics.whitecapping.cdz": 3e-5}))
     assert parse_duration("31d", "--windows") == 31 * 86400.0

@@ -134,7 +134,8 @@ def test_duration_limited_growth_is_monotone_and_bounded():
 
 
 def test_battjes_janssen_saturates_on_a_beach():
-    ds = shoaling(4.0, 1.0 / 50.0, 8.0, 2.0, breaking=BattjesJanssen1978())
+    # Battjes & Janssen alone, under SWAN's loose cap (H_s <= 2 gamma d)
+    ds = shoaling(4.0, 1.0 / 50.0, 8.0, 2.0, breaking=BattjesJanssen1978(hs_max_ratio=2.0))
     depth, hs = ds.depth.values, ds.hs.values
     wet = depth > 0.3  # the last cells before the shoreline are a few cm of water
     hrms = hs[wet] / np.sqrt(2.0)
@@ -149,9 +150,24 @@ def test_battjes_janssen_saturates_on_a_beach():
     # 16 % with the bore formula's W ~ 1 / BB there, which left Hs/d at 1.9 at 0.1 m)
     at = [int(np.argmin(np.abs(depth - d))) for d in (0.2, 0.05)]
     assert hs[at[1]] < 0.7 * hs[at[0]]
+    # but no finite rate holds E = F / c_g down as c_g -> 0: Hs/d passes 0.73 from 1.4 m
+    # depth in, and SWAN's cap is what stops it next to the shoreline
+    ratio = hs[depth > 0] / depth[depth > 0]
+    assert ratio.max() == pytest.approx(1.46, rel=1e-6)
+    assert 0.75 < ratio[np.argmin(np.abs(depth[depth > 0] - 1.0))] < 0.8
     unbroken = shoaling(4.0, 1.0 / 50.0, 8.0, 2.0)
     assert np.all(unbroken.hs.values[wet] >= hs[wet] - 1e-9)
     assert unbroken.hs.values[wet][-1] > hs[0]
+    # the default cap holds every wet node to H_s <= gamma d, down to the last centimetre
+    # (below SWAN's DEPMIN floor too: the cap takes the grid's depth); seaward of where
+    # Battjes & Janssen alone passes it (1.4 m), nothing changes
+    capped = shoaling(4.0, 1.0 / 50.0, 8.0, 2.0, breaking=BattjesJanssen1978())
+    hs_c = capped.hs.values
+    assert np.all(hs_c[depth > 0] <= 0.73 * depth[depth > 0] * (1.0 + 1e-9))
+    inner = (depth > 0) & (depth < 0.9)
+    np.testing.assert_allclose(hs_c[inner], 0.73 * depth[inner], rtol=1e-6)
+    offshore = depth > 1.5
+    np.testing.assert_allclose(hs_c[offshore], hs[offshore], rtol=1e-4)
 
 
 def _growth_module():

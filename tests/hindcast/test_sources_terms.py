@@ -21,6 +21,7 @@ from hindcast.sources import (
     make_state,
     moments,
 )
+from wavebase.errors import ConfigError
 
 G = 9.81
 FREQ = 0.04 * 1.1 ** np.arange(30)
@@ -179,7 +180,6 @@ def test_westhuysen_whitecapping_matches_naive_and_its_two_parts():
 
 
 def test_westhuysen_whitecapping_needs_the_yan_input():
-    from wavebase.errors import ConfigError
 
     with pytest.raises(ConfigError, match=r"Westhuysen2007\.br: expected a positive saturation threshold"):
         Westhuysen2007(br=0.0)
@@ -433,7 +433,7 @@ def test_limiter_lets_decreases_pass_where_breaking():
 def test_breaking_fraction_and_swan_energy_cap():
     depth = 2.0
     energy, state = one_node(depth=depth, hs=3.5)  # E_tot ~ (3.5/4)^2 = 0.77 m^2 > (0.73 d)^2 / 4 = 0.53 m^2
-    term = BattjesJanssen1978()
+    term = BattjesJanssen1978(hs_max_ratio=2.0)  # SWAN 41.51's SINTGRL
     m0 = naive.moments(energy[0].tolist(), SIGMA, state.k[0], state.dtheta)[0]
     emax = 0.25 * (0.73 * depth) ** 2
     assert m0 > emax
@@ -446,3 +446,28 @@ def test_breaking_fraction_and_swan_energy_cap():
     assert not term.cap_energy(small, small_state)[0]
     np.testing.assert_array_equal(small, before)
     assert term.fraction(small, small_state)[0] == 0.0
+
+
+def test_default_energy_cap_holds_hs_to_gamma_d():
+    # the default cap (WWM-III's): H_s = 4 sqrt(E_tot) <= gamma d, the spectrum's shape kept
+    energy, state = one_node(depth=2.0, hs=1.8)  # above 0.73 x 2 = 1.46 m, below SWAN's 2.92 m
+    shape = energy[0] / energy[0].sum()
+    swan = energy.copy()
+    assert not BattjesJanssen1978(hs_max_ratio=2.0).cap_energy(swan, state)[0]
+    assert BattjesJanssen1978().cap_energy(energy, state)[0]
+    m0 = naive.moments(energy[0].tolist(), SIGMA, state.k[0], state.dtheta)[0]
+    assert 4.0 * math.sqrt(m0) == pytest.approx(0.73 * 2.0, rel=1e-12)
+    np.testing.assert_allclose(energy[0] / energy[0].sum(), shape, rtol=1e-12)
+    # a depth given apart from the state (the grid's, below SWAN's DEPMIN floor; 0 off the wet
+    # nodes) is the one the cap takes
+    shallow, shallow_state = one_node(depth=0.05, hs=0.05)
+    BattjesJanssen1978().cap_energy(shallow, shallow_state, np.array([0.02]))
+    m0 = naive.moments(shallow[0].tolist(), SIGMA, shallow_state.k[0], shallow_state.dtheta)[0]
+    assert 4.0 * math.sqrt(m0) == pytest.approx(0.73 * 0.02, rel=1e-12)
+    dry, dry_state = one_node(depth=1.0, hs=0.5)
+    BattjesJanssen1978().cap_energy(dry, dry_state, np.array([0.0]))
+    assert not dry.any()
+    with pytest.raises(ValueError, match="depth has shape"):
+        BattjesJanssen1978().cap_energy(dry, dry_state, np.array([1.0, 1.0]))
+    with pytest.raises(ConfigError, match="hs_max_ratio"):
+        BattjesJanssen1978(hs_max_ratio=0.0)
