@@ -14,8 +14,15 @@ record "peak event 5" and the Fig. 16 level records, as kept in shared/reference
 The issue's bounds: arrival within 0.05 t* (sensors 1-3), plateau within 10 % (1-3) and 15 %
 (4), levels within 3 % of H, first peak within a factor 1.5 (it is one stochastic sample).
 
+``--trace CSV`` also writes, at every probe sample from ``TRACE_FROM`` s on, the state of the
+fluid particles within 2h of each wall sensor (|x - L| < 2h, |z - z_s| < 2h): their largest
+pressure (Pa), nearest distance to the wall face (in dx), largest density (kg/m^3), largest
+u (m/s) and count, and the largest pressure of the dummy particles behind the sensor: what
+the water does at the first impact (BENCHMARKS.md, "the front rings against the wall").
+
     python benchmarks/sph_dam_break_lobovsky.py --dx 0.005 --out runs/lobovsky_dx005
     python benchmarks/sph_dam_break_lobovsky.py --analyse runs/lobovsky_dx005
+    python benchmarks/sph_dam_break_lobovsky.py --dx 0.005 --probe-rate 20000 --trace impact.csv
 """
 
 from __future__ import annotations
@@ -42,6 +49,7 @@ PLATEAU = (3.0, 5.0)  # t*
 LEVELS_UNTIL = 6.0  # t*
 PEAK_WINDOW = 0.001  # s, averaging of the first peak
 PEAK_SEARCH = 0.5  # t* after the arrival
+TRACE_FROM = 0.38  # s: the trace starts just before the front reaches the far wall (t* 2.2)
 
 
 def read_reference(folder: Path = REFERENCE) -> tuple[dict, dict]:
@@ -92,6 +100,36 @@ def compare(probes: xr.Dataset, reference_folder: Path = REFERENCE) -> tuple[pd.
     return pd.DataFrame(rows), pd.DataFrame(lrows)
 
 
+def trace_hook(run, rows: list) -> None:
+    """Wrap ``run._sample`` so that each probe sample from TRACE_FROM s on also appends one row
+    of the near-wall fluid state at every wall sensor to ``rows`` (module docstring)."""
+    from sph.particles import FLUID
+
+    case = run.case
+    wall_x, dx = case.tank.length, case.particles.dx
+    h = case.particles.h_factor * dx
+    sensors = [s for s in case.pressure_probes if abs(s.x - wall_x) < 1e-9]
+    sample = run._sample
+
+    def traced():
+        sample()
+        P, t = run.solver.particles, run.solver.time
+        if t < TRACE_FROM:
+            return
+        fluid = P.kind == FLUID
+        for s in sensors:
+            near = fluid & (np.abs(P.x - wall_x) < 2 * h) & (np.abs(P.z - s.z) < 2 * h)
+            behind = ~fluid & (np.abs(P.x - wall_x - 0.5 * dx) < dx) & (np.abs(P.z - s.z) < dx)
+            row = {"time": t, "sensor": s.name, "particles": int(near.sum()),
+                   "dummy_p_max": float(P.p[behind].max()) if behind.any() else np.nan}
+            if near.any():
+                row |= {"p_max": float(P.p[near].max()), "nearest_dx": float((wall_x - P.x[near]).min() / dx),
+                        "rho_max": float(P.rho[near].max()), "u_max": float(P.u[near].max())}
+            rows.append(row)
+
+    run._sample = traced
+
+
 def with_variants(case, face: float):
     """The case with its wall sensors given a sensing face of ``face`` (m), and beside each a
     point ``<sensor>_water`` one smoothing length h into the water at the same height (the
@@ -120,9 +158,13 @@ def main(argv=None) -> None:
     ap.add_argument("--probe-rate", type=float, default=0.0, metavar="HZ",
                     help="probe sampling rate (Hz; 0 = the case's 1 kHz; the records are sampled at 20 kHz)")
     ap.add_argument("--threads", type=int, default=2, help="numba threads (count)")
+    ap.add_argument("--trace", metavar="CSV", help="also write the near-wall fluid state at every probe sample "
+                    f"from {TRACE_FROM} s on to CSV (module docstring)")
     args = ap.parse_args(argv)
     if args.probe_rate < 0:
         ap.error(f"--probe-rate: expected a rate >= 0 Hz (0 = the case's), got {args.probe_rate}")
+    if args.analyse and args.trace:
+        ap.error("--trace needs a run, not --analyse")
     if args.analyse:
         probes = xr.open_dataset(Path(args.analyse) / "probes.nc").load()
         wall = float("nan")
@@ -144,9 +186,16 @@ def main(argv=None) -> None:
             case = dataclasses.replace(case, phases=Phases(air=Air()))
         if args.probe_rate > 0:
             case = dataclasses.replace(case, time=dataclasses.replace(case.time, probe_rate=args.probe_rate))
+        run = SPHRun(case, out_dir=args.out)
+        rows: list = []
+        if args.trace:
+            trace_hook(run, rows)
         t0 = time.perf_counter()
-        probes = SPHRun(case, out_dir=args.out).run(show_progress=args.out is not None)
+        probes = run.run(show_progress=args.out is not None)
         wall = time.perf_counter() - t0
+        if args.trace:
+            pd.DataFrame(rows).to_csv(args.trace, index=False)
+            print(f"trace: {len(rows)} rows in {args.trace}")
     p, lv = compare(probes, Path(args.reference))
     air = f", with air (c_air = {float(probes.attrs['air_c0']):.0f} m/s)" if "air_c0" in probes.attrs else ""
     print(f"{args.physics or 'case physics'}{air}: H/dx = {H / float(probes.attrs['dx']):.0f}, "

@@ -51,3 +51,20 @@ def test_coarse_run_against_the_records(coarse):
     assert np.all(np.abs(p.loc[low, "plateau_ratio"] - 1.0) < 0.2), p
     assert 0.35 < p.loc["sensor4", "plateau_ratio"] < 1.15, p
     assert levels.groupby("gauge")["mae_over_H"].mean().max() < 0.05, levels
+
+
+def test_trace_of_the_near_wall_water_at_the_impact():
+    import dataclasses
+
+    case, _ = load_sph_case(lobovsky.CASE, dx=0.02)
+    case = dataclasses.replace(case, time=dataclasses.replace(case.time, t_end=0.5))
+    run = SPHRun(case)
+    rows: list = []
+    lobovsky.trace_hook(run, rows)
+    run.run(show_progress=False)
+    times = sorted({r["time"] for r in rows})
+    assert times[0] >= lobovsky.TRACE_FROM and len(times) == len(rows) / 4  # a row per sensor per sample
+    wet = [r for r in rows if r["particles"] > 0]
+    assert wet and {r["sensor"] for r in wet} >= {"sensor1", "sensor2"}  # the surge reaches the corner
+    # the water presses on the wall but never crosses its face
+    assert all(r["nearest_dx"] > 0.0 for r in wet) and max(r["p_max"] for r in wet) > 0.0
