@@ -37,6 +37,7 @@ from __future__ import annotations
 
 import argparse
 import copy
+import dataclasses
 import os
 import time
 from pathlib import Path
@@ -75,6 +76,10 @@ def dx_for(n_particles: int) -> float:
 
 def prepared_dam_break(n_target: int, t_start: float) -> SPHRun:
     case, _ = load_sph_case(CASE, dx=dx_for(n_target), t_end=10.0)
+    # the default scheme, as every earlier row of BENCHMARKS.md and DualSPHysics' defaults:
+    # the Zhou case itself runs delta-plus-SPH (shifting and the tensile control) since 2026-12-18
+    case = dataclasses.replace(case, physics=dataclasses.replace(case.physics, shifting="none",
+                                                                 tensile_control="none"))
     return advanced(SPHRun(case), t_start)
 
 

@@ -1,9 +1,12 @@
 """Lobovsky et al. (2014) dam break, H = 0.3 m, at a coarse spacing (H/dx = 15): the case, its
 named probes and their attributes, and the comparison of benchmarks/sph_dam_break_lobovsky.py
 with the published records. The issue's bounds hold at H/dx >= 60 and are measured there by
-the benchmark (BENCHMARKS.md); at H/dx = 15 this test holds the coarse numbers (measured at
-dx = 0.02 m: arrival 0.21-0.25 t* late at sensors 1-3, plateau 1.03-1.10 of the record there and
-0.55 at 80 mm, levels within 1.3-3.6 % of H) to a margin, so a change that moves them is seen."""
+the benchmark (BENCHMARKS.md); at H/dx = 15 this test holds the coarse numbers of the case's
+delta-plus-SPH scheme (measured at dx = 0.02 m: arrival 0.22-0.26 t* late at sensors 1-3,
+plateau 1.18-1.20 of the record there and 0.67 at 80 mm, levels within 1.1-4.4 % of H) to a
+margin, so a change that moves them is seen. (The default scheme gave arrival 0.21-0.25 t*
+late, plateau 1.03-1.10 and 0.55, levels within 1.3-3.6 %: at this coarse spacing the plateau
+converges from above with shifting, from below without.)"""
 
 
 import numpy as np
@@ -48,7 +51,7 @@ def test_coarse_run_against_the_records(coarse):
     p = pressure.set_index("sensor")
     low = ["sensor1", "sensor2", "sensor3"]
     assert np.all((p.loc[low, "arrival_diff"] > 0.0) & (p.loc[low, "arrival_diff"] < 0.35)), p
-    assert np.all(np.abs(p.loc[low, "plateau_ratio"] - 1.0) < 0.2), p
+    assert np.all(np.abs(p.loc[low, "plateau_ratio"] - 1.0) < 0.3), p
     assert 0.35 < p.loc["sensor4", "plateau_ratio"] < 1.15, p
     assert levels.groupby("gauge")["mae_over_H"].mean().max() < 0.05, levels
 
