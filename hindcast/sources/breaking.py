@@ -50,16 +50,16 @@ node to ``E_tot = (c H_max / 4)^2``, that is ``H_s <= c H_max``:
 
 - SWAN 41.51 (swancom1 SINTGRL): ``EMAX = 0.25 (gamma d)^2``, c = 2, applied before the
   sources;
-- WWM-III (Roland 2009; its BREAK_LIMIT, SWAN's breaking on unstructured grids):
-  ``EMAX = H_max^2 / 16``, c = 1, on the state after the step;
+- WWM-III (A. Roland's Wind Wave Model, SWAN's breaking on unstructured grids; its routine
+  BREAK_LIMIT): ``EMAX = H_max^2 / 16``, c = 1, on the state after the step;
 - WAVEWATCH III's Miche-type limiter (switch MLIM): ``H_s <= 1.6 tanh(k d) / k``.
 
 ``hs_max_ratio`` is c. The default is 1, H_s <= gamma d = 0.73 d: the breaker index read
 as a bound on H_s, the depth-limited sea that coastal design takes; c = 2 is SWAN's, whose
-cap lets H_s reach 1.46 d. The cap is applied before the sources, as SWAN does, and again to the state at
-the end of each step, as WWM-III does, so that no output exceeds it. It changes the state,
-so it is a separate call for the time stepper, :meth:`BattjesJanssen1978.cap_energy`.
-:meth:`BattjesJanssen1978.fraction` gives Q_b.
+cap lets H_s reach 1.46 d. The cap is applied before the sources, as SWAN does, and again
+to the state at the end of each step, as WWM-III does, so that no output exceeds it. It
+changes the state, so it is a separate call for the time stepper,
+:meth:`BattjesJanssen1978.cap_energy`. :meth:`BattjesJanssen1978.fraction` gives Q_b.
 """
 
 from __future__ import annotations
