@@ -1,12 +1,13 @@
 """Lobovsky et al. (2014) dam break, H = 0.3 m, at a coarse spacing (H/dx = 15): the case, its
 named probes and their attributes, and the comparison of benchmarks/sph_dam_break_lobovsky.py
-with the published records. The issue's bounds hold at H/dx >= 60 and are measured there by
+with the published records. The issue's bounds apply at H/dx >= 60 and are measured there by
 the benchmark (BENCHMARKS.md); at H/dx = 15 this test holds the coarse numbers of the case's
-delta-plus-SPH scheme (measured at dx = 0.02 m: arrival 0.22-0.26 t* late at sensors 1-3,
-plateau 1.18-1.20 of the record there and 0.67 at 80 mm, levels within 1.1-4.4 % of H) to a
-margin, so a change that moves them is seen. (The default scheme gave arrival 0.21-0.25 t*
-late, plateau 1.03-1.10 and 0.55, levels within 1.3-3.6 %: at this coarse spacing the plateau
-converges from above with shifting, from below without.)"""
+delta-plus-SPH scheme, sampled at the records' 20 kHz (measured at dx = 0.02 m: arrival
+0.22-0.26 t* late at sensors 1-3, plateau 1.16-1.26 of the record there and 0.60 at 80 mm,
+levels within 1.1-3.5 % of H) to a margin, so a change that moves them is seen. (The
+default scheme at 1 kHz gave arrival 0.21-0.25 t* late, plateau 1.03-1.10 and 0.55, levels
+within 1.3-3.6 %: at this coarse spacing the plateau converges from above with shifting,
+from below without.)"""
 
 
 import numpy as np
@@ -33,7 +34,7 @@ def test_case_geometry_and_named_probes(coarse):
     assert [p.z for p in case.pressure_probes] == [0.003, 0.015, 0.030, 0.080]
     for k in range(1, 5):
         attrs = ds[f"p_sensor{k}"].attrs
-        assert attrs["sampling_rate"] == 1000.0 and attrs["on_face"] == 1 and "face_size" in attrs
+        assert attrs["sampling_rate"] == 20000.0 and attrs["on_face"] == 1 and "face_size" in attrs  # the records' rate
         assert "NaN while the sensor is dry" in attrs["comment"]
         assert f"eta_H{k}" in ds
     t_star = ds.time.values * np.sqrt(9.81 / 0.3)
