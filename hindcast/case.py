@@ -61,7 +61,7 @@ from typing import Any, Mapping
 import numpy as np
 
 from hindcast.sources import REGISTRY
-from wavebase.config import choice, dump_toml, from_mapping, load_toml, positive
+from wavebase.config import choice, dump_toml, from_mapping, load_toml, positive, within
 from wavebase.errors import ConfigError
 from wavebase.samples import resolve_input
 
@@ -143,9 +143,7 @@ class GridConfig:
                                   f"0 < dlon <= 5, got {self.dlon!r}")
             if self.dlat == 0.0:
                 object.__setattr__(self, "dlat", float(self.dlon))
-            if not (isinstance(self.dlat, (int, float)) and 0.0 < self.dlat <= 5.0):
-                raise ConfigError(f"[grid] dlat: expected the latitude spacing in degrees, 0 < dlat <= 5, "
-                                  f"got {self.dlat!r}")
+            within("[grid] dlat", self.dlat, 0.0, 5.0, "the latitude spacing in degrees, 0 < dlat <= 5", low_open=True)
         if self.depth not in ("sample", "mean"):
             raise ConfigError(f"[grid] depth: expected 'sample' or 'mean', got {self.depth!r}")
         if not self.min_depth >= 0:
@@ -389,12 +387,10 @@ class PhysicsConfig:
             raise ConfigError(f"[physics] initial: expected 'default' (SWAN INITIAL DEFAULT, local-wind "
                               f"JONSWAP) or 'zero', got {self.initial!r}")
         # air 0.5-2 and water 900-1100 kg/m3 cover every sea and climate; outside is a unit slip
-        if not (isinstance(self.rho_air, (int, float)) and 0.5 <= self.rho_air <= 2.0):
-            raise ConfigError(f"[physics] rho_air: expected an air density in kg/m3 between 0.5 and 2 "
-                              f"(SWAN 1.28, ISA sea level 1.225), got {self.rho_air!r}")
-        if not (isinstance(self.rho_water, (int, float)) and 900.0 <= self.rho_water <= 1100.0):
-            raise ConfigError(f"[physics] rho_water: expected a water density in kg/m3 between 900 and 1100 "
-                              f"(SWAN 1025), got {self.rho_water!r}")
+        within("[physics] rho_air", self.rho_air, 0.5, 2.0,
+               "an air density in kg/m3 between 0.5 and 2 (SWAN 1.28, ISA sea level 1.225)")
+        within("[physics] rho_water", self.rho_water, 900.0, 1100.0,
+               "a water density in kg/m3 between 900 and 1100 (SWAN 1025)")
 
     def kind(self, slot: str) -> str:
         """The term name of ``slot`` ("none" when off)."""

@@ -167,7 +167,8 @@ class Simulation:
             breaking = getattr(m.physics, "breaking", None)
             if breaking is not None and hasattr(breaking, "cap_energy"):
                 cap = breaking.cap_energy
-                cap(e, state, m.grid.depth.ravel())  # SWAN SINTGRL: the spectrum itself, before the sources
+                cap_depth = m.grid.depth.ravel()
+                cap(e, state, cap_depth)  # SWAN SINTGRL: the spectrum itself, before the sources
         reference = self._old
         if refract and not coupled:
             if limit:
@@ -199,7 +200,7 @@ class Simulation:
             # it: the limited change lies between 0 - E_old and dE
             m.physics.limit_step(e, reference, state)
         if cap is not None:
-            cap(e, state, m.grid.depth.ravel())  # and the state the step leaves (WWM-III), so that no output exceeds it
+            cap(e, state, cap_depth)  # and the state the step leaves (WWM-III), so that no output exceeds it
         if self.nan_check:
             self._check_finite(dt if advance else 0.0)
         if advance:

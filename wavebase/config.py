@@ -52,6 +52,22 @@ def positive(name: str, value: Any, units: str = "-", allow_zero: bool = False) 
     return v
 
 
+def within(name: str, value: Any, low: float, high: float, expected: str, low_open: bool = False) -> float:
+    """Return ``value`` as a float after checking that it is a number in ``[low, high]``
+    (``(low, high]`` with ``low_open``).
+
+    Raises
+    ------
+    ConfigError
+        ``"{name}: expected {expected}, got {value!r}"``; ``expected`` says what the setting
+        is and its range in the user's words, e.g. ``"an air density in kg/m3 between 0.5 and 2"``.
+    """
+    ok = isinstance(value, (int, float)) and (low < value if low_open else low <= value) and value <= high
+    if not ok:
+        raise ConfigError(f"{name}: expected {expected}, got {value!r}")
+    return float(value)
+
+
 def choice(name: str, value: Any, allowed: typing.Iterable[str]) -> str:
     """Return ``value`` after checking that it is one of ``allowed`` (exact match).
 

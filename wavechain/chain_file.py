@@ -25,7 +25,7 @@ from typing import Any, Mapping
 import numpy as np
 
 import wavechain
-from wavebase.config import choice, dump_toml, from_mapping, load_toml, positive
+from wavebase.config import choice, dump_toml, from_mapping, load_toml, positive, within
 from wavebase.errors import ConfigError
 from wavebase.samples import resolve_input, sample_path
 
@@ -251,12 +251,9 @@ class SphStage:
                               f"got {self.refinement!r}")
         if self.quality not in SPH_QUALITIES:
             raise ConfigError(f"[sph].quality: expected one of {list(SPH_QUALITIES)}, got {self.quality!r}")
-        if not (isinstance(self.peak_average, (int, float)) and 0.0 <= self.peak_average <= 0.2):
-            raise ConfigError(f"[sph].peak_average: expected 0 (raw samples) to 0.2 model peak periods, "
-                              f"got {self.peak_average!r}")
-        if not (isinstance(self.converged_spacings, (int, float)) and 4.0 <= self.converged_spacings <= 64.0):
-            raise ConfigError(f"[sph].converged_spacings: expected 4 to 64 particle spacings in the design crest, "
-                              f"got {self.converged_spacings!r}")
+        within("[sph].peak_average", self.peak_average, 0.0, 0.2, "0 (raw samples) to 0.2 model peak periods")
+        within("[sph].converged_spacings", self.converged_spacings, 4.0, 64.0,
+               "4 to 64 particle spacings in the design crest")
         for name in ("t_end", "snapshot_interval"):
             positive(f"[sph].{name}", getattr(self, name), "s", allow_zero=True)
         positive("[sph].probe_rate", self.probe_rate, "Hz")

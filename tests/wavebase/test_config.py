@@ -6,7 +6,7 @@ import tomllib
 import numpy as np
 import pytest
 
-from wavebase.config import choice, dump_toml, from_mapping, positive
+from wavebase.config import choice, dump_toml, from_mapping, positive, within
 from wavebase.errors import ConfigError
 
 
@@ -92,3 +92,14 @@ def test_progress_rate_is_simulated_seconds_per_wall_second_and_logs_are_sparse(
     steps = pg.progress(10, "chain", unit="stage", file=log)
     assert steps.unit == "stage" and steps.mininterval == pg.LOG_INTERVAL
     steps.close()
+
+
+def test_within_names_the_setting_and_its_range():
+    assert within("[physics] rho_air", 1.28, 0.5, 2.0, "an air density") == 1.28
+    assert within("x", 2.0, 0.5, 2.0, "r") == 2.0 and within("x", 0.5, 0.5, 2.0, "r") == 0.5
+    with pytest.raises(ConfigError, match=r"^\[physics\] rho_air: expected an air density, got 1280.0$"):
+        within("[physics] rho_air", 1280.0, 0.5, 2.0, "an air density")
+    with pytest.raises(ConfigError, match=r"dlat: expected 0 < dlat <= 5, got 0.0"):
+        within("dlat", 0.0, 0.0, 5.0, "0 < dlat <= 5", low_open=True)
+    with pytest.raises(ConfigError, match="got 'big'"):
+        within("x", "big", 0.0, 1.0, "a number")
